@@ -1,0 +1,16 @@
+# rstep_core: controller, observer, step modification (and, later, the walking engine and
+# kinematics). Depends on Eigen alone: this is what a robot embeds.
+add_library(rstep_core
+  src/axis_controller.cpp
+  src/dare.cpp
+  src/expected.cpp
+  src/lipm.cpp
+  src/preview_buffer.cpp
+  src/preview_controller.cpp
+  src/preview_gains.cpp
+  src/step_modifier.cpp
+)
+add_library(rstep::core ALIAS rstep_core)
+target_include_directories(rstep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rstep_core PUBLIC Eigen3::Eigen)
+target_compile_options(rstep_core PRIVATE ${RSTEP_WARNINGS})

@@ -1,0 +1,105 @@
+// The decision procedure that bounds and defers the closed-form step modification
+// (paper Algorithm 1, with Theorem 1's m = Ge(t0) e, eq. 26).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+
+#include "rstep/core/expected.hpp"
+#include "rstep/core/frame_status.hpp"
+#include "rstep/core/preview_gains.hpp"
+
+namespace rstep {
+
+/// Parameters of Algorithm 1. docs/parameters.md has units, defaults and ranges.
+struct StepModifierParameters {
+  static constexpr int kMaxSteps = 16;  ///< upper bound of kmax (fixed storage)
+
+  bool enabled = true;  ///< lunges on; off: nothing is ever modified (e.g. near obstacles)
+  int kmax = 1;         ///< how many future steps may absorb an error, 1..kMaxSteps
+  Eigen::Vector2d mmax{0.05, 0.02};  ///< bound of |s_k| per step and axis (x, y) [m], >= 0
+  /// Window of t0 = T_k - now in which step k may absorb (Ge(t0) exists for 2..N+1).
+  /// Defaults: the published example's 3 < t0 < N. max_lead = 0 means N - 1.
+  int min_lead = 4;
+  int max_lead = 0;
+};
+
+/// A future step as the step modifier sees it.
+struct PlannedStep {
+  std::int64_t id = 0;           ///< stable identity of the step while it is planned
+  std::int64_t begin_frame = 0;  ///< T_k: the frame from which its reference ZMP applies
+  std::array<bool, 2> veto{false, false};  ///< (x, y): the caller forbids modifying it now
+};
+
+/// One modification decided by Algorithm 1.
+struct Modification {
+  std::int64_t step_id = 0;
+  int step_index = 0;           ///< k: 0 = the next step
+  int axis = 0;                 ///< 0 = x, 1 = y
+  int t0 = 0;                   ///< T_k - now
+  std::int64_t from_frame = 0;  ///< T_k
+  double amount = 0;            ///< m = Ge(t0) e [m]; the step and all later ones move by it
+};
+
+/// The modifications of one frame: at most one per axis.
+struct Decision {
+  std::array<Modification, 2> items{};
+  int count = 0;
+  unsigned status = 0;  ///< FrameStatus flags (kBadTimeline, kBadError)
+};
+
+/// Algorithm 1, per frame and axis:
+///
+///   k := 0
+///   while k < kmax and k < number of planned steps:
+///     t0 := T_k - now
+///     if t0 > max_lead: stop                    (too far ahead for the preview)
+///     if t0 < min_lead or vetoed(k, axis): k := k + 1; continue   (defer)
+///     m := Ge(t0) e
+///     if |s_k + m| > mmax: k := k + 1; continue (too large for this step: defer)
+///     decide m for step k;  s_k += m;  stop
+///
+/// s_k is kept per step id and forgotten when the step leaves the timeline (it landed).
+/// Fixed storage, O(kmax^2) per frame, never allocates or throws.
+class StepModifier {
+ public:
+  /// Checks the parameters against the gains (the window must fit 2..N+1).
+  static Expected<StepModifier> create(const StepModifierParameters& parameters,
+                                       const PreviewGains& gains);
+
+  /// Decides the modifications of frame `now` for the observer errors e (x, y) of that frame.
+  /// `steps` are the next steps, ordered by begin_frame, first the one that begins when the
+  /// current swing foot lands. Updates s_k; does not touch any reference buffer.
+  Decision decide(std::int64_t now, const std::array<Eigen::Vector3d, 2>& e,
+                  std::span<const PlannedStep> steps) noexcept;
+
+  /// Forgets every s_k.
+  void reset() noexcept { tracked_ = 0; }
+  void setEnabled(bool enabled) noexcept { parameters_.enabled = enabled; }
+
+  /// s_k of a step (0 when not tracked).
+  [[nodiscard]] double sum(std::int64_t step_id, int axis) const noexcept;
+  [[nodiscard]] const StepModifierParameters& parameters() const noexcept { return parameters_; }
+
+ private:
+  StepModifier(const StepModifierParameters& parameters, const PreviewGains& gains);
+
+  struct Tracked {
+    std::int64_t id = 0;
+    std::array<double, 2> sum{0.0, 0.0};
+  };
+
+  StepModifierParameters parameters_;
+  const PreviewGains* gains_ = nullptr;
+  int max_lead_ = 0;  // resolved
+  std::array<Tracked, StepModifierParameters::kMaxSteps> tracked_steps_{};
+  int tracked_ = 0;
+};
+
+/// Refuses parameters that do not fit the gains (N): names the parameter and the range.
+std::optional<Error> validate(const StepModifierParameters& parameters, int preview);
+
+}  // namespace rstep

@@ -1,0 +1,50 @@
+#include "rstep/core/preview_buffer.hpp"
+
+#include <algorithm>
+
+namespace rstep {
+
+void PreviewBuffer::initialize(int capacity, std::int64_t first_frame) {
+  capacity_ = std::max(capacity, 1);
+  data_.assign(static_cast<std::size_t>(2 * capacity_), 0.0);
+  clear(first_frame);
+}
+
+void PreviewBuffer::clear(std::int64_t first_frame) noexcept {
+  head_ = 0;
+  size_ = 0;
+  front_frame_ = first_frame;
+}
+
+void PreviewBuffer::write(int index_from_front, double value) noexcept {
+  int pos = head_ + index_from_front;
+  if (pos >= capacity_) pos -= capacity_;
+  data_[static_cast<std::size_t>(pos)] = value;
+  data_[static_cast<std::size_t>(pos + capacity_)] = value;
+}
+
+bool PreviewBuffer::push(double value) noexcept {
+  if (size_ == capacity_) return false;
+  write(size_, value);
+  ++size_;
+  return true;
+}
+
+bool PreviewBuffer::pop() noexcept {
+  if (size_ == 0) return false;
+  head_ = head_ + 1 == capacity_ ? 0 : head_ + 1;
+  --size_;
+  ++front_frame_;
+  return true;
+}
+
+int PreviewBuffer::add(std::int64_t from_frame, double amount) noexcept {
+  const std::int64_t first = std::max<std::int64_t>(from_frame - front_frame_, 0);
+  int changed = 0;
+  for (auto i = static_cast<int>(first); i < size_; ++i, ++changed) {
+    write(i, data_[static_cast<std::size_t>(head_ + i)] + amount);
+  }
+  return changed;
+}
+
+}  // namespace rstep

@@ -1,0 +1,29 @@
+include(GoogleTest)
+
+# Path of the shared data (the published example's input), beside the checkout.
+get_filename_component(RSTEP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+function(rstep_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE rstep::core GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${RSTEP_WARNINGS})
+  target_compile_definitions(${name} PRIVATE RSTEP_SHARED_DIR="${RSTEP_SHARED_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+rstep_test(test_core
+  test_dare.cpp
+  test_preview_gains.cpp
+  test_preview_buffer.cpp
+  test_axis_controller.cpp
+  test_step_modifier.cpp
+)
+# Counts heap allocations by replacing the global operator new: its own executable.
+rstep_test(test_realtime test_realtime.cpp)
+
+if(RSTEP_BUILD_APP)
+  rstep_test(test_experiments test_lipm_example.cpp test_cli.cpp)
+  target_link_libraries(test_experiments PRIVATE rstep::experiments)
+  target_compile_definitions(test_experiments PRIVATE RSTEP_BINARY="$<TARGET_FILE:rstep>")
+  add_dependencies(test_experiments rstep)
+endif()
