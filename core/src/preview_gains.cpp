@@ -88,7 +88,7 @@ Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) 
   Eigen::Matrix4d qt = Eigen::Matrix4d::Zero();
   qt(0, 0) = parameters.qe;
   qt.block<3, 3>(1, 1) = c.transpose() * parameters.qx * c;
-  const Eigen::Matrix<double, 1, 1> r(parameters.r);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Constant(1, 1, parameters.r);
 
   auto riccati = solveDare(at, bt, qt, r, "preview.qe, preview.qx, preview.r");
   if (!riccati) return riccati.error();
