@@ -44,3 +44,7 @@ if(RSTEP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# The README's library example, built so that it always compiles.
+add_executable(rstep_example_minimal examples/minimal.cpp)
+target_link_libraries(rstep_example_minimal PRIVATE rstep::core)
