@@ -29,6 +29,13 @@ Evaluation evaluate(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, con
   return out;
 }
 
+// The residual in the usual form A^T X A - A^T X B K + Q - X, reported to the caller: the
+// Joseph form above can vanish to the last bit at a Newton fixed point and hide the error.
+double usualResidualNorm(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q,
+                         const MatrixXd& x, const MatrixXd& k) {
+  return (a.transpose() * x * a - a.transpose() * x * b * k + q - x).norm();
+}
+
 double spectralRadius(const MatrixXd& m) {
   Eigen::EigenSolver<MatrixXd> solver(m, false);
   if (solver.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
@@ -171,7 +178,8 @@ Expected<DareSolution> solveDare(const MatrixXd& a, const MatrixXd& b, const Mat
   sol.x = best_x;
   sol.k = ev.k;
   const double scale = std::max(sol.x.norm(), q.norm());
-  sol.relative_residual = scale > 0 ? ev.residual.norm() / scale : ev.residual.norm();
+  const double residual = usualResidualNorm(a, b, q, sol.x, sol.k);
+  sol.relative_residual = scale > 0 ? residual / scale : residual;
   sol.spectral_radius = spectralRadius(a - b * sol.k);
   if (!sol.x.allFinite() || !sol.k.allFinite() || !std::isfinite(sol.relative_residual)) {
     return fail("non-finite solution", "the DARE must have a stabilising solution");
