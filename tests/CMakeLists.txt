@@ -27,3 +27,6 @@ if(RSTEP_BUILD_APP)
   target_compile_definitions(test_experiments PRIVATE RSTEP_BINARY="$<TARGET_FILE:rstep>")
   add_dependencies(test_experiments rstep)
 endif()
+
+# Robot description, kinematics (walking-engine issue).
+add_subdirectory(kinematics)

@@ -1,0 +1,1 @@
+# Robot description and kinematics tests (being written)
