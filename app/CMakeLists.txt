@@ -2,3 +2,7 @@
 add_executable(rstep main.cpp cmd_gains.cpp cmd_lipm_example.cpp cmd_demo.cpp)
 target_link_libraries(rstep PRIVATE rstep::experiments CLI11::CLI11)
 target_compile_options(rstep PRIVATE ${RSTEP_WARNINGS})
+# RSTEP_SOURCE_DIR: `rstep demo` looks for ../shared beside the source tree as well as beside
+# the current directory.
+target_compile_definitions(rstep PRIVATE RSTEP_VERSION="${PROJECT_VERSION}"
+                                         RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

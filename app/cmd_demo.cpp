@@ -1,1 +1,193 @@
-// placeholder: being written
+// rstep demo: the paper's experiments on built-in defaults, with a markdown report. For now:
+// the gains of the Nao2012 set and the LIPM example (section VI-A), with the built-in
+// reference and, where ../shared is found, the published one compared with its figures.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "rstep/experiments/lipm_example_output.hpp"
+
+namespace rstep::app {
+namespace {
+
+namespace ex = rstep::experiments;
+namespace fs = std::filesystem;
+
+constexpr const char* kPublishedReference = "../shared/data/lipm_example/zmp_ref.csv";
+
+// The published reference relative to the current directory, else to the source tree.
+std::optional<fs::path> findPublishedReference() {
+  for (const fs::path& candidate :
+       {fs::path(kPublishedReference), (fs::path(RSTEP_SOURCE_DIR) / kPublishedReference)}) {
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) return candidate.lexically_normal();
+  }
+  return std::nullopt;
+}
+
+std::string number(double value, int digits = 10) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
+std::string frames(const ex::FrameWindow& w) {
+  return w.first == w.last ? std::to_string(w.first)
+                           : std::to_string(w.first) + "..." + std::to_string(w.last);
+}
+
+const ex::PublishedFigure* published(const std::string& key) {
+  for (const ex::PublishedFigure& p : ex::kPublishedFigures) {
+    if (p.key == key) return &p;
+  }
+  return nullptr;
+}
+
+// Progress on stderr, so that stdout stays the command's result.
+void stage(int index, int count, const std::string& what) {
+  std::fprintf(stderr, "[%d/%d] %s\n", index, count, what.c_str());
+}
+
+void reportGains(ex::MarkdownReport& md, const PreviewGains& g) {
+  const auto triple = [](const Eigen::RowVector3d& v) {
+    return "(" + number(v(0), 14) + ", " + number(v(1), 14) + ", " + number(v(2), 14) + ")";
+  };
+  md.heading(2, "Gains (Nao2012 parameters)")
+      .paragraph(
+          "g = 9.8 m/s^2, zc = 0.26 m, dt = 0.01 s, N = 100, Qe = 10, Qx = 1e-10, "
+          "R = 1e-10, Ql = I, RO = I. Every gain in full precision: "
+          "[gains.json](gains.json) (the output of `rstep gains`).")
+      .table({"quantity", "rstep", "reference (algorithm.md section 7)"},
+             {{"Gi", number(g.gi, 14), "-94.215686369793"},
+              {"Gx", triple(g.gx), "(-3563.7824510997, -580.4767387348, 306.1393378686)"},
+              {"Gd_1", number(g.gd(0), 12), "94.2156863698"},
+              {"sum of Gd", number(g.gd.sum(), 12), "3248.96612126"},
+              {"spectral radius of Ac", number(g.spectral_radius, 6), "0.9422"},
+              {"relative residual of the DARE", number(g.residual, 3), "(0 exactly)"}});
+}
+
+// One LIPM example section: what it is, its figures (with the published ones when given),
+// and its plots, all linked relative to the report.
+void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::string& subdir,
+                const ex::LipmExampleResult& result, const ex::LipmOutputs& outputs, bool compare) {
+  md.heading(2, title).paragraph("Reference ZMP: " + result.input.zmp_ref_source + " (" +
+                                 std::to_string(result.input.zmp_ref.size()) +
+                                 " samples). Data: [" + subdir + "/lipm_example.csv](" + subdir +
+                                 "/lipm_example.csv), [" + subdir + "/summary.json](" + subdir +
+                                 "/summary.json).");
+  std::vector<std::vector<std::string>> rows;
+  bool all_agree = true;
+  for (const ex::LipmFigure& f : ex::lipmExampleFigures(result)) {
+    std::vector<std::string> row{f.description, frames(f.frames), number(f.value, 12)};
+    if (compare) {
+      const ex::PublishedFigure* p = published(f.key);
+      const double expected = p ? std::strtod(std::string(p->printed).c_str(), nullptr) : NAN;
+      const bool agrees = p && ex::agreesToPrintedDigits(f.value, p->printed);
+      all_agree = all_agree && agrees;
+      row.push_back(p ? std::string(p->printed) : "-");
+      row.push_back(p ? number(std::abs(f.value - expected) / std::abs(expected), 2) : "-");
+      row.push_back(agrees ? "yes" : "NO");
+    }
+    rows.push_back(std::move(row));
+  }
+  std::vector<std::string> header{"figure", "frames", "rstep [m]"};
+  if (compare) {
+    header.insert(header.end(), {"published [m]", "relative difference", "to printed digits"});
+  }
+  md.table(header, rows);
+  if (compare) {
+    md.paragraph(all_agree ? "Every figure agrees with the published one to the digits printed."
+                           : "**Some figures differ from the published ones.**");
+  }
+  for (const ex::RenderedPlot& plot : outputs.plots) {
+    const std::string link = subdir + "/" + plot.png.filename().string();
+    if (plot.rendered) {
+      md.image(title + ": " + plot.png.stem().string(), link);
+    } else {
+      md.paragraph("Plot " + link +
+                   " skipped: gnuplot is not installed (`apt-get install "
+                   "gnuplot-nox`); its script is " +
+                   subdir + "/" + plot.script.filename().string() + ".");
+    }
+  }
+}
+
+}  // namespace
+
+Command addDemoCommand(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "demo", "The paper's experiments on built-in defaults, with a markdown report (report.md)");
+  auto out = std::make_shared<std::string>("out/demo");
+  app->add_option("--out", *out, "output directory (created)")->capture_default_str();
+  return {app, [app, out]() -> int {
+            const fs::path dir(*out);
+            const std::optional<fs::path> reference = findPublishedReference();
+            const int count = 4;
+            const auto gnuplot = findGnuplotOrWarn();
+            ex::MarkdownReport md;
+            md.heading(1, "rstep demo")
+                .paragraph("rstep " RSTEP_VERSION
+                           ", the reference implementation of Urbann and "
+                           "Hofmann, \"A Reactive Stepping Algorithm Based on Preview "
+                           "Controller with Observer for Biped Robots\" (IROS 2016).")
+                .paragraph(
+                    "What was run: the gains of the Nao2012 parameter set, then the "
+                    "LIPM example of the paper's section VI-A (algorithm.md section 7): "
+                    "three runs of 400 frames at 100 Hz on the lateral axis, undisturbed, "
+                    "disturbed by CoM measurement errors of -5 mm (frame 170), +3 mm "
+                    "(200) and -3 mm (205) without step modification (Fig. 2), and the "
+                    "same with the reference ZMP modified by Theorem 1 (eq. 26) at the "
+                    "steps of frames 195 and 230 (Fig. 6). Figures: max |p - p_ref| over "
+                    "frames 150...260 (100...400 undisturbed) and the total modification "
+                    "at each step.");
+
+            stage(1, count, "gains: Nao2012 parameters (two DAREs, preview gains, Ge)");
+            auto gains = computePreviewGains(PreviewParameters{});
+            if (!gains) return fail(*app, gains.error(), kExitFailure);
+            std::error_code ec;
+            fs::create_directories(dir, ec);
+            if (ec) return fail(*app, "cannot create " + dir.string() + ": " + ec.message(), 1);
+            if (auto e = ex::writeTextFile(dir / "gains.json", gainsJson(*gains))) {
+              return fail(*app, *e, kExitFailure);
+            }
+            reportGains(md, *gains);
+
+            // One LIPM example run into dir/subdir, and its section of the report.
+            const auto lipm = [&](int index, const std::string& title, const std::string& subdir,
+                                  const std::string& path) -> int {
+              stage(index, count, title + (path.empty() ? "" : " (" + path + ")"));
+              auto result = runLipmExampleWith(path);
+              if (!result) return fail(*app, result.error(), kExitUsage);
+              auto outputs = ex::writeLipmExampleOutputs(*result, dir / subdir, gnuplot);
+              if (!outputs) return fail(*app, outputs.error(), kExitFailure);
+              std::fprintf(stderr, "      wrote %s/: %s\n", (dir / subdir).c_str(),
+                           describeOutputs(*outputs).c_str());
+              reportLipm(md, title, subdir, *result, *outputs, !path.empty());
+              return kExitOk;
+            };
+            if (int code = lipm(2, "LIPM example, built-in reference", "lipm-builtin", "")) {
+              return code;
+            }
+            if (reference) {
+              if (int code = lipm(3, "LIPM example, published reference", "lipm-published",
+                                  reference->string())) {
+                return code;
+              }
+            } else {
+              const std::string why = std::string(kPublishedReference) +
+                                      " was found neither relative to the current directory "
+                                      "nor to the source tree (" RSTEP_SOURCE_DIR ")";
+              stage(3, count, "LIPM example, published reference: skipped: " + why);
+              md.heading(2, "LIPM example, published reference").paragraph("Skipped: " + why + ".");
+            }
+
+            stage(4, count, "report");
+            const fs::path report = dir / "report.md";
+            if (auto e = ex::writeTextFile(report, md.text())) return fail(*app, *e, kExitFailure);
+            std::printf("report: %s\n", report.c_str());
+            return kExitOk;
+          }};
+}
+
+}  // namespace rstep::app

@@ -1,6 +1,7 @@
 # rstep_experiments: the paper's experiments, reports, CSV and plots. Depends on the core.
 add_library(rstep_experiments
   src/lipm_example.cpp
+  src/lipm_example_output.cpp
   src/report.cpp
 )
 add_library(rstep::experiments ALIAS rstep_experiments)
