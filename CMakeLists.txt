@@ -27,6 +27,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # The core library: what a robot embeds. Depends on Eigen alone.
 add_subdirectory(core)
 
+# Configuration loading (YAML robot descriptions); depends on the core and yaml-cpp.
+option(RSTEP_BUILD_CONFIG "Build rstep_config (YAML loader, needs yaml-cpp)" ON)
+if(RSTEP_BUILD_CONFIG)
+  add_subdirectory(config)
+endif()
+
 if(RSTEP_BUILD_APP)
   # Experiments (LIPM example, reports, plots) and the rstep program depend on the core.
   find_package(CLI11 REQUIRED)

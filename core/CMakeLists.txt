@@ -5,9 +5,11 @@ add_library(rstep_core
   src/dare.cpp
   src/expected.cpp
   src/lipm.cpp
+  src/nao_kinematics.cpp
   src/preview_buffer.cpp
   src/preview_controller.cpp
   src/preview_gains.cpp
+  src/robot_description.cpp
   src/step_modifier.cpp
 )
 add_library(rstep::core ALIAS rstep_core)

@@ -9,6 +9,7 @@ packages=(
   googletest libgtest-dev libgmock-dev  # tests
   libbenchmark-dev       # benchmarks
   libcli11-dev           # the rstep command line
+  libyaml-cpp-dev        # rstep_config: YAML robot descriptions
   gnuplot-nox            # PNG plots of the experiments
 )
 

@@ -1,0 +1,2 @@
+// Loads a robot description from YAML (being written).
+#pragma once

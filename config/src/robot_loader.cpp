@@ -1,0 +1,1 @@
+#include "rstep/config/robot_loader.hpp"

@@ -1,0 +1,4 @@
+// Nao kinematics (being written).
+#pragma once
+
+#include "rstep/core/robot_description.hpp"

@@ -1,0 +1,2 @@
+// Robot description as plain data (being written).
+#pragma once

@@ -1,0 +1,2 @@
+// Nao leg kinematics (being written).
+#include "rstep/core/nao_kinematics.hpp"

@@ -1,0 +1,2 @@
+// Robot description (being written).
+#include "rstep/core/robot_description.hpp"
