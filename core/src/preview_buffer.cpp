@@ -39,9 +39,10 @@ bool PreviewBuffer::pop() noexcept {
 }
 
 int PreviewBuffer::add(std::int64_t from_frame, double amount) noexcept {
-  const std::int64_t first = std::max<std::int64_t>(from_frame - front_frame_, 0);
+  // Clamp in 64 bits before narrowing: a frame far beyond the window changes nothing.
+  const std::int64_t offset = std::clamp<std::int64_t>(from_frame - front_frame_, 0, size_);
   int changed = 0;
-  for (auto i = static_cast<int>(first); i < size_; ++i, ++changed) {
+  for (auto i = static_cast<int>(offset); i < size_; ++i, ++changed) {
     write(i, data_[static_cast<std::size_t>(head_ + i)] + amount);
   }
   return changed;
