@@ -39,10 +39,12 @@ bool PreviewBuffer::pop() noexcept {
 }
 
 int PreviewBuffer::add(std::int64_t from_frame, double amount) noexcept {
-  // Clamp in 64 bits before narrowing: a frame far beyond the window changes nothing.
-  const std::int64_t offset = std::clamp<std::int64_t>(from_frame - front_frame_, 0, size_);
+  // Compare before subtracting: a frame far beyond the window (or far before it) must neither
+  // overflow nor wrap when narrowed.
+  if (from_frame >= endFrame()) return 0;
+  const int offset = from_frame <= front_frame_ ? 0 : static_cast<int>(from_frame - front_frame_);
   int changed = 0;
-  for (auto i = static_cast<int>(offset); i < size_; ++i, ++changed) {
+  for (int i = offset; i < size_; ++i, ++changed) {
     write(i, data_[static_cast<std::size_t>(head_ + i)] + amount);
   }
   return changed;
