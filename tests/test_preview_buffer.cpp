@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <deque>
+#include <limits>
 
 #include "rstep/core/preview_buffer.hpp"
 
@@ -132,10 +133,9 @@ TEST(PreviewBuffer, AddShiftsExactlyTheSamplesFromTheFrameOn) {
   }
 }
 
-// A from_frame far beyond the window must change nothing (e.g. a step 2^32 frames ahead).
-// Core bug, shown here: add() narrows from_frame - frontFrame() to int before comparing it with
-// size(), so 2^32 wraps to 0 and shifts the whole window. (Offsets that wrap to a negative int,
-// e.g. 2^32 - 1 or INT64_MAX, even write before the storage; not exercised, it corrupts the heap.)
+// A from_frame far beyond the window changes nothing, one far before it changes everything
+// (regression: add() once narrowed from_frame - frontFrame() to int before comparing it with
+// size(), so 2^32 wrapped to 0 and 2^32 - 1 to -1, a write before the storage).
 TEST(PreviewBuffer, AddFarBeyondTheWindowChangesNothing) {
   PreviewBuffer b;
   b.initialize(4, 0);
