@@ -32,11 +32,6 @@ std::string number(double value, int digits = 10) {
   return buffer;
 }
 
-std::string frames(const ex::FrameWindow& w) {
-  return w.first == w.last ? std::to_string(w.first)
-                           : std::to_string(w.first) + "..." + std::to_string(w.last);
-}
-
 const ex::PublishedFigure* published(const std::string& key) {
   for (const ex::PublishedFigure& p : ex::kPublishedFigures) {
     if (p.key == key) return &p;
@@ -64,7 +59,7 @@ void reportGains(ex::MarkdownReport& md, const PreviewGains& g) {
               {"Gd_1", number(g.gd(0), 12), "94.2156863698"},
               {"sum of Gd", number(g.gd.sum(), 12), "3248.96612126"},
               {"spectral radius of Ac", number(g.spectral_radius, 6), "0.9422"},
-              {"relative residual of the DARE", number(g.residual, 3), "(0 exactly)"}});
+              {"relative residual of the DARE", number(g.residual, 3), "0 in exact arithmetic"}});
 }
 
 // One LIPM example section: what it is, its figures (with the published ones when given),
@@ -79,7 +74,7 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
   std::vector<std::vector<std::string>> rows;
   bool all_agree = true;
   for (const ex::LipmFigure& f : ex::lipmExampleFigures(result)) {
-    std::vector<std::string> row{f.description, frames(f.frames), number(f.value, 12)};
+    std::vector<std::string> row{f.description, f.frames.text(), number(f.value, 12)};
     if (compare) {
       const ex::PublishedFigure* p = published(f.key);
       const double expected = p ? std::strtod(std::string(p->printed).c_str(), nullptr) : NAN;
@@ -139,7 +134,7 @@ Command addDemoCommand(CLI::App& parent) {
                     "(200) and -3 mm (205) without step modification (Fig. 2), and the "
                     "same with the reference ZMP modified by Theorem 1 (eq. 26) at the "
                     "steps of frames 195 and 230 (Fig. 6). Figures: max |p - p_ref| over "
-                    "frames 150...260 (100...400 undisturbed) and the total modification "
+                    "frames 150..260 (100..400 undisturbed) and the total modification "
                     "at each step.");
 
             stage(1, count, "gains: Nao2012 parameters (two DAREs, preview gains, Ge)");

@@ -1,1 +1,431 @@
-// placeholder: being written
+// The rstep program end to end: runs the built binary (RSTEP_BINARY) through the shell and
+// checks exit codes, stdout, stderr and the files written. No test needs gnuplot: the runs
+// that write outputs hide it (PATH without it) unless they check the plots themselves.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rstep/experiments/report.hpp"
+#include "temp_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using rstep::test::TempDir;
+
+const std::string kPublishedFile = RSTEP_SHARED_DIR "/data/lipm_example/zmp_ref.csv";
+// A PATH without gnuplot (and without anything else: rstep needs nothing from PATH).
+const std::string kNoGnuplot = "PATH=/nonexistent-rstep-test ";
+
+std::string quote(const std::string& word) {
+  std::string out = "'";
+  for (const char ch : word) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) out.push_back(line);
+  return out;
+}
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs `rstep <arguments>` (arguments as shell words), with `environment` assignments first.
+Outcome rstep(const std::string& arguments, const std::string& environment = "") {
+  const TempDir capture;
+  const fs::path out = capture / "stdout", err = capture / "stderr";
+  const std::string command = environment + quote(RSTEP_BINARY) + " " + arguments + " >" +
+                              quote(out.string()) + " 2>" + quote(err.string());
+  const int status = std::system(command.c_str());
+  Outcome run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = readFile(out);
+  run.err = readFile(err);
+  return run;
+}
+
+// ---------------------------------------------------------------------------------------------
+// A tiny JSON reader, enough to check what rstep writes (objects, arrays, numbers, strings).
+
+struct Json {
+  enum Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = kNull;
+  double number = 0;
+  std::string string;
+  std::vector<Json> items;        // array elements, or object values
+  std::vector<std::string> keys;  // object keys, parallel to items
+
+  [[nodiscard]] const Json* find(const std::string& key) const {
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] == key) return &items[i];
+    }
+    return nullptr;
+  }
+  const Json& operator[](const std::string& key) const {
+    static const Json missing;
+    const Json* j = find(key);
+    return j ? *j : missing;
+  }
+};
+
+class JsonReader {
+ public:
+  explicit JsonReader(std::string text) : text_(std::move(text)) {}
+
+  // The document, or nothing (with `error()` set) when it is not valid JSON.
+  std::optional<Json> read() {
+    Json j;
+    if (!value(j)) return std::nullopt;
+    skip();
+    if (pos_ != text_.size()) {
+      fail("trailing text");
+      return std::nullopt;
+    }
+    return j;
+  }
+  [[nodiscard]] const std::string& error() const { return error_; }
+
+ private:
+  bool fail(const std::string& what) {
+    error_ = what + " at offset " + std::to_string(pos_);
+    return false;
+  }
+  void skip() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+  }
+  bool eat(char ch) {
+    skip();
+    if (pos_ >= text_.size() || text_[pos_] != ch) return false;
+    ++pos_;
+    return true;
+  }
+  bool literal(const std::string& word) {
+    if (text_.compare(pos_, word.size(), word) != 0) return false;
+    pos_ += word.size();
+    return true;
+  }
+  bool string(std::string& out) {
+    if (!eat('"')) return fail("expected a string");
+    for (; pos_ < text_.size() && text_[pos_] != '"'; ++pos_) {
+      if (text_[pos_] != '\\') {
+        out += text_[pos_];
+      } else if (++pos_ < text_.size() && text_[pos_] == 'u') {
+        // rstep escapes only control characters this way
+        out += static_cast<char>(std::stoi(text_.substr(pos_ + 1, 4), nullptr, 16));
+        pos_ += 4;
+      } else if (pos_ < text_.size()) {
+        const char e = text_[pos_];
+        out += e == 'n' ? '\n' : e == 't' ? '\t' : e == 'r' ? '\r' : e;
+      }
+    }
+    return eat('"') || fail("unterminated string");
+  }
+  bool container(Json& j, bool object) {
+    j.kind = object ? Json::kObject : Json::kArray;
+    ++pos_;
+    if (eat(object ? '}' : ']')) return true;
+    do {
+      if (object) {
+        j.keys.emplace_back();
+        if (!string(j.keys.back())) return false;
+        if (!eat(':')) return fail("expected ':'");
+      }
+      j.items.emplace_back();
+      if (!value(j.items.back())) return false;
+    } while (eat(','));
+    return eat(object ? '}' : ']') || fail("unclosed object or array");
+  }
+  bool value(Json& j) {
+    skip();
+    if (pos_ >= text_.size()) return fail("end of text");
+    const char ch = text_[pos_];
+    if (ch == '{' || ch == '[') return container(j, ch == '{');
+    if (ch == '"') {
+      j.kind = Json::kString;
+      return string(j.string);
+    }
+    if (literal("null")) return true;
+    if (literal("true") || literal("false")) {
+      j.kind = Json::kBool;
+      return true;
+    }
+    const char* begin = text_.c_str() + pos_;
+    char* end = nullptr;
+    j.number = std::strtod(begin, &end);
+    if (end == begin) return fail("bad value");
+    j.kind = Json::kNumber;
+    pos_ += static_cast<std::size_t>(end - begin);
+    return true;
+  }
+
+  std::string text_;
+  std::size_t pos_ = 0;
+  std::string error_;
+};
+
+Json parseJson(const std::string& text) {
+  JsonReader reader(text);
+  auto j = reader.read();
+  if (!j) ADD_FAILURE() << "not JSON: " << reader.error() << "\n" << text.substr(0, 400);
+  return j.value_or(Json{});
+}
+
+// Every element an array of `width` numbers.
+void expectRowsOf(const Json& j, std::size_t rows, std::size_t width, const std::string& name) {
+  ASSERT_EQ(j.kind, Json::kArray) << name;
+  ASSERT_EQ(j.items.size(), rows) << name;
+  for (const Json& row : j.items) {
+    ASSERT_EQ(row.kind, Json::kArray) << name;
+    ASSERT_EQ(row.items.size(), width) << name;
+    for (const Json& v : row.items) EXPECT_EQ(v.kind, Json::kNumber) << name;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The program
+
+TEST(Cli, HelpListsTheCommands) {
+  const Outcome r = rstep("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* command : {"gains", "lipm-example", "demo"}) {
+    EXPECT_NE(r.out.find(command), std::string::npos) << command;
+  }
+}
+
+TEST(Cli, WithoutACommandPrintsHelpAndExits2) {
+  const Outcome r = rstep("");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("lipm-example"), std::string::npos);
+}
+
+TEST(Cli, PrintsItsVersion) {
+  const Outcome r = rstep("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("rstep ", 0), 0u) << r.out;
+}
+
+TEST(Cli, UnknownCommandExits2) {
+  const Outcome r = rstep("no-such-command");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+}
+
+// ---------------------------------------------------------------------------------------------
+// rstep gains
+
+TEST(CliGains, PrintsEveryGainAsJsonInFullPrecision) {
+  const Outcome r = rstep("gains");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parseJson(r.out);
+  ASSERT_EQ(j.kind, Json::kObject);
+  const std::vector<std::string> first_six(j.keys.begin(), j.keys.begin() + 6);
+  EXPECT_EQ(first_six, (std::vector<std::string>{"Gi", "Gx", "Gd", "L", "Ge", "residual"}));
+
+  // algorithm.md section 7.
+  EXPECT_NEAR(j["Gi"].number, -94.215686369793, 1e-9 * 94.215686369793);
+  ASSERT_EQ(j["Gx"].items.size(), 3u);
+  EXPECT_NEAR(j["Gx"].items[0].number, -3563.7824510997, 1e-9 * 3563.7824510997);
+  ASSERT_EQ(j["Gd"].items.size(), 100u);
+  EXPECT_NEAR(j["Gd"].items[99].number, 0.5327157772, 1e-8 * 0.5327157772);
+  expectRowsOf(j["L"], 3, 2, "L");
+  EXPECT_NEAR(j["L"].items[0].items[0].number, 0.631164332, 1e-8);
+  expectRowsOf(j["Ge"], 100, 3, "Ge");  // t0 = 2..101
+  EXPECT_NEAR(j["Ge"].items[0].items[0].number, 1.0968973877, 1e-9 * 1.0968973877);
+  EXPECT_NEAR(j["Ge"].items[99].items[0].number, 6689.8383786, 1e-9 * 6689.8383786);
+  EXPECT_LT(j["residual"].number, 1e-12);
+
+  // Full precision: 17 significant digits, so the text reads back as the same double.
+  EXPECT_NE(r.out.find("\"Gi\": -94.2156863697"), std::string::npos);
+}
+
+TEST(CliGains, EveryParameterIsAFlag) {
+  const Outcome r = rstep("gains --preview 50 --g 9.81 --zc 0.3 --dt 0.005 --qe 1 --qx 0 --r 1e-6");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parseJson(r.out);
+  EXPECT_EQ(j["Gd"].items.size(), 50u);
+  expectRowsOf(j["Ge"], 50, 3, "Ge");
+  const Json& p = j["parameters"];
+  EXPECT_EQ(p["preview"].number, 50);
+  EXPECT_EQ(p["g"].number, 9.81);
+  EXPECT_EQ(p["zc"].number, 0.3);
+  EXPECT_EQ(p["dt"].number, 0.005);
+  EXPECT_EQ(p["qe"].number, 1);
+  EXPECT_EQ(p["qx"].number, 0);
+  EXPECT_EQ(p["r"].number, 1e-6);
+}
+
+TEST(CliGains, InvalidValuesExit2NamingTheParameter) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"--zc -1", "preview.zc"}, {"--zc=-1", "preview.zc"},     {"--preview 1", "preview.preview"},
+      {"--r 0", "preview.r"},    {"--qe nan", "preview.qe"},    {"--dt inf", "preview.dt"},
+      {"--g 0", "preview.g"},    {"--qx -1e-10", "preview.qx"},
+  };
+  for (const auto& [flags, parameter] : cases) {
+    const Outcome r = rstep(std::string("gains ") + flags);
+    EXPECT_EQ(r.exit_code, 2) << flags;
+    EXPECT_TRUE(r.out.empty()) << flags;
+    EXPECT_NE(r.err.find(parameter), std::string::npos) << flags << ": " << r.err;
+    EXPECT_NE(r.err.find("must be"), std::string::npos) << flags << ": " << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+  }
+}
+
+TEST(CliGains, BadFlagsExit2WithOneLine) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"--foo 1", "--foo"}, {"--zc abc", "--zc"}, {"--preview 1.5", "--preview"},
+      {"--zc", "--zc"},     {"stray", "stray"},
+  };
+  for (const auto& [flags, named] : cases) {
+    const Outcome r = rstep(std::string("gains ") + flags);
+    EXPECT_EQ(r.exit_code, 2) << flags;
+    EXPECT_NE(r.err.find(named), std::string::npos) << flags << ": " << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+  }
+}
+
+TEST(CliGains, HelpExits0AndListsTheFlags) {
+  const Outcome r = rstep("gains --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--g", "--zc", "--dt", "--preview", "--qe", "--qx", "--r"}) {
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// rstep lipm-example
+
+TEST(CliLipmExample, WritesTheCsvAndTheSummaryAndWarnsWithoutGnuplot) {
+  TempDir dir;
+  const fs::path out = dir / "out";
+  const Outcome r = rstep("lipm-example --out " + quote(out.string()), kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  const std::vector<std::string> csv = lines(readFile(out / "lipm_example.csv"));
+  ASSERT_EQ(csv.size(), 401u);  // header + frames 1..400
+  EXPECT_EQ(csv[0],
+            "frame,undisturbed_p_ref,undisturbed_c,undisturbed_cd,undisturbed_p,disturbed_p_ref,"
+            "disturbed_c,disturbed_cd,disturbed_p,reactive_p_ref,reactive_c,reactive_cd,"
+            "reactive_p");
+  for (const std::string& line : csv) {
+    ASSERT_EQ(std::count(line.begin(), line.end(), ','), 12) << line;
+  }
+  EXPECT_EQ(csv[1].rfind("1,", 0), 0u);
+  EXPECT_EQ(csv[400].rfind("400,", 0), 0u);
+
+  const Json summary = parseJson(readFile(out / "summary.json"));
+  EXPECT_EQ(summary["zmp_ref_source"].string, "built-in");
+  const Json& figures = summary["figures"];
+  for (const char* key :
+       {"disturbed_max_zmp_error", "reactive_max_zmp_error", "undisturbed_max_zmp_error",
+        "modification_at_195", "modification_at_230"}) {
+    ASSERT_TRUE(figures.find(key)) << key;
+    EXPECT_EQ(figures[key]["value"].kind, Json::kNumber) << key;
+  }
+  EXPECT_GT(figures["disturbed_max_zmp_error"]["value"].number, 0.05);
+  EXPECT_LT(figures["reactive_max_zmp_error"]["value"].number, 1e-3);
+  EXPECT_EQ(figures["reactive_max_zmp_error"]["first_frame"].number, 150);
+  EXPECT_EQ(figures["undisturbed_max_zmp_error"]["last_frame"].number, 400);
+
+  // The table on stdout, the warning (with the fix) on stderr, the scripts kept, no PNG.
+  EXPECT_NE(r.out.find("150..260"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("apt-get install gnuplot-nox"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out / "fig2.gp"));
+  EXPECT_TRUE(fs::exists(out / "fig6.dat"));
+  EXPECT_FALSE(fs::exists(out / "fig2.png"));
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_NE(entry.path().extension(), ".part") << entry.path();
+  }
+}
+
+TEST(CliLipmExample, DrawsBothFiguresWithGnuplot) {
+  if (!rstep::experiments::findProgram("gnuplot")) GTEST_SKIP() << "gnuplot not installed";
+  TempDir dir;
+  const Outcome r = rstep("lipm-example --out " + quote(dir.path().string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* png : {"fig2.png", "fig6.png"}) {
+    EXPECT_EQ(readFile(dir / png).substr(0, 8), "\x89PNG\r\n\x1a\n") << png;
+  }
+}
+
+TEST(CliLipmExample, ReadsTheReferenceFile) {
+  if (!fs::exists(kPublishedFile)) GTEST_SKIP() << kPublishedFile << " not found";
+  TempDir dir;
+  const Outcome r =
+      rstep("lipm-example --zmp-ref " + quote(kPublishedFile) + " --out " + quote(dir.path()),
+            kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json summary = parseJson(readFile(dir / "summary.json"));
+  EXPECT_EQ(summary["zmp_ref_source"].string, kPublishedFile);
+  EXPECT_EQ(summary["zmp_ref_samples"].number, 691);
+  EXPECT_NEAR(summary["figures"]["disturbed_max_zmp_error"]["value"].number, 0.143423, 1e-6);
+}
+
+TEST(CliLipmExample, BadReferencesExit2AndWriteNothing) {
+  TempDir dir;
+  {
+    std::ofstream(dir / "bad.csv") << "0\n0.01\nzero\n";
+    std::ofstream(dir / "short.csv") << "0\n0.01\n0.02\n";
+  }
+  const std::pair<fs::path, const char*> cases[] = {
+      {dir / "missing.csv", "missing.csv"},
+      {dir / "bad.csv", "line 3"},
+      {dir / "short.csv", "zmp_ref"},
+  };
+  for (const auto& [file, named] : cases) {
+    const fs::path out = dir / "out";
+    const Outcome r = rstep("lipm-example --zmp-ref " + quote(file) + " --out " + quote(out));
+    EXPECT_EQ(r.exit_code, 2) << file;
+    EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output written for " << file;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// rstep demo
+
+TEST(CliDemo, WritesTheReportWithProgress) {
+  TempDir dir;
+  const Outcome r = rstep("demo --out " + quote(dir.path()), kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("report.md"), std::string::npos) << r.out;
+  for (const char* stage : {"[1/4] gains", "[2/4]", "[3/4]", "[4/4] report"}) {
+    EXPECT_NE(r.err.find(stage), std::string::npos) << stage << "\n" << r.err;
+  }
+  const std::string report = readFile(dir / "report.md");
+  EXPECT_NE(report.find("| Gi |"), std::string::npos);
+  EXPECT_NE(report.find("sum of Gd"), std::string::npos);
+  EXPECT_NE(report.find("spectral radius"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "gains.json"));
+  EXPECT_TRUE(fs::exists(dir / "lipm-builtin" / "summary.json"));
+  EXPECT_NE(report.find("gnuplot-nox"), std::string::npos);  // plots skipped, and said so
+  // rstep finds ../shared beside its source tree, as the test does.
+  if (fs::exists(kPublishedFile)) {
+    EXPECT_TRUE(fs::exists(dir / "lipm-published" / "summary.json"));
+    EXPECT_NE(report.find("Every figure agrees with the published one"), std::string::npos)
+        << report;
+  }
+}
+
+}  // namespace

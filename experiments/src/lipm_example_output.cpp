@@ -64,6 +64,11 @@ LinePlot figureFrame(const LipmExampleResult& result, std::string title) {
 
 }  // namespace
 
+std::string FrameWindow::text() const {
+  return first == last ? std::to_string(first)
+                       : std::to_string(first) + ".." + std::to_string(last);
+}
+
 std::vector<LipmFigure> lipmExampleFigures(const LipmExampleResult& result) {
   const auto tracking = [](const LipmRun& run, FrameWindow w) {
     return run.maxZmpError(w.first, w.last);
@@ -178,12 +183,8 @@ std::string lipmFiguresTable(const std::vector<LipmFigure>& figures) {
   std::snprintf(line, sizeof line, "  %-46s %-9s %s\n", "figure", "frames", "value [m]");
   out += line;
   for (const LipmFigure& f : figures) {
-    const std::string frames =
-        f.frames.first == f.frames.last
-            ? std::to_string(f.frames.first)
-            : std::to_string(f.frames.first) + ".." + std::to_string(f.frames.last);
-    std::snprintf(line, sizeof line, "  %-46s %-9s %.10g\n", f.description.c_str(), frames.c_str(),
-                  f.value);
+    std::snprintf(line, sizeof line, "  %-46s %-9s %.10g\n", f.description.c_str(),
+                  f.frames.text().c_str(), f.value);
     out += line;
   }
   return out;

@@ -20,6 +20,8 @@ namespace rstep::experiments {
 struct FrameWindow {
   int first = 0;
   int last = 0;
+  /// "150..260", or "195" for a single frame.
+  [[nodiscard]] std::string text() const;
 };
 inline constexpr FrameWindow kTrackingWindow{150, 260};     ///< around the disturbances
 inline constexpr FrameWindow kUndisturbedWindow{100, 400};  ///< the undisturbed run
