@@ -114,7 +114,9 @@ Command addDemoCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "demo", "The paper's experiments on built-in defaults, with a markdown report (report.md)");
   auto out = std::make_shared<std::string>("out/demo");
-  app->add_option("--out", *out, "output directory (created)")->capture_default_str();
+  app->add_option("--out", *out, "output directory (created)")
+      ->capture_default_str()
+      ->type_name("DIR");
   return {app, [app, out]() -> int {
             const fs::path dir(*out);
             const std::optional<fs::path> reference = findPublishedReference();

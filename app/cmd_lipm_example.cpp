@@ -43,8 +43,11 @@ Command addLipmExampleCommand(CLI::App& parent) {
   auto o = std::make_shared<Options>();
   app->add_option("--zmp-ref", o->zmp_ref,
                   "reference ZMP, one value a line [m], line f = frame f at 100 Hz (e.g. "
-                  "../shared/data/lipm_example/zmp_ref.csv); default: the built-in walk in place");
-  app->add_option("--out", o->out, "output directory (created)")->capture_default_str();
+                  "../shared/data/lipm_example/zmp_ref.csv); default: the built-in walk in place")
+      ->type_name("FILE");
+  app->add_option("--out", o->out, "output directory (created)")
+      ->capture_default_str()
+      ->type_name("DIR");
   return {app, [app, o]() -> int {
             // Everything is read and computed before the first file is written: bad input
             // leaves no output behind.
