@@ -45,14 +45,16 @@ void stage(int index, int count, const std::string& what) {
 }
 
 void reportGains(ex::MarkdownReport& md, const PreviewGains& g) {
+  const PreviewParameters& p = g.parameters;
   const auto triple = [](const Eigen::RowVector3d& v) {
     return "(" + number(v(0), 14) + ", " + number(v(1), 14) + ", " + number(v(2), 14) + ")";
   };
   md.heading(2, "Gains (Nao2012 parameters)")
-      .paragraph(
-          "g = 9.8 m/s^2, zc = 0.26 m, dt = 0.01 s, N = 100, Qe = 10, Qx = 1e-10, "
-          "R = 1e-10, Ql = I, RO = I. Every gain in full precision: "
-          "[gains.json](gains.json) (the output of `rstep gains`).")
+      .paragraph("g = " + number(p.g) + " m/s^2, zc = " + number(p.zc) +
+                 " m, dt = " + number(p.dt) + " s, N = " + std::to_string(p.preview) +
+                 ", Qe = " + number(p.qe) + ", Qx = " + number(p.qx) + ", R = " + number(p.r) +
+                 ", Ql = I, RO = I. Every gain in full precision: [gains.json](gains.json) (the "
+                 "output of `rstep gains`).")
       .table({"quantity", "rstep", "reference (algorithm.md section 7)"},
              {{"Gi", number(g.gi, 14), "-94.215686369793"},
               {"Gx", triple(g.gx), "(-3563.7824510997, -580.4767387348, 306.1393378686)"},
@@ -108,6 +110,73 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
   }
 }
 
+// Runs every stage, writing into `dir`; returns the exit code.
+int runDemo(const CLI::App& app, const fs::path& dir) {
+  const std::optional<fs::path> reference = findPublishedReference();
+  const int count = 4;
+  const auto gnuplot = findGnuplotOrWarn();
+  ex::MarkdownReport md;
+  md.heading(1, "rstep demo")
+      .paragraph("rstep " RSTEP_VERSION
+                 ", the reference implementation of Urbann and "
+                 "Hofmann, \"A Reactive Stepping Algorithm Based on Preview "
+                 "Controller with Observer for Biped Robots\" (IROS 2016).")
+      .paragraph(
+          "What was run: the gains of the Nao2012 parameter set, then the "
+          "LIPM example of the paper's section VI-A (algorithm.md section 7): "
+          "three runs of 400 frames at 100 Hz on the lateral axis, undisturbed, "
+          "disturbed by CoM measurement errors of -5 mm (frame 170), +3 mm "
+          "(200) and -3 mm (205) without step modification (Fig. 2), and the "
+          "same with the reference ZMP modified by Theorem 1 (eq. 26) at the "
+          "steps of frames 195 and 230 (Fig. 6). Figures: max |p - p_ref| over "
+          "frames 150..260 (100..400 undisturbed) and the total modification "
+          "at each step.");
+
+  stage(1, count, "gains: Nao2012 parameters (two DAREs, preview gains, Ge)");
+  auto gains = computePreviewGains(PreviewParameters{});
+  if (!gains) return fail(app, gains.error(), kExitFailure);
+  if (auto e = ex::createOutputDirectory(dir)) return fail(app, *e, kExitFailure);
+  if (auto e = ex::writeTextFile(dir / "gains.json", gainsJson(*gains))) {
+    return fail(app, *e, kExitFailure);
+  }
+  reportGains(md, *gains);
+
+  // One LIPM example run into dir/subdir, and its section of the report.
+  const auto lipm = [&](int index, const std::string& title, const std::string& subdir,
+                        const std::string& path) -> int {
+    stage(index, count, title + (path.empty() ? "" : " (" + path + ")"));
+    auto result = runLipmExampleWith(path);
+    if (!result) return fail(app, result.error(), kExitUsage);
+    auto outputs = ex::writeLipmExampleOutputs(*result, dir / subdir, gnuplot);
+    if (!outputs) return fail(app, outputs.error(), kExitFailure);
+    std::fprintf(stderr, "      wrote %s/: %s\n", (dir / subdir).c_str(),
+                 describeOutputs(*outputs).c_str());
+    reportLipm(md, title, subdir, *result, *outputs, !path.empty());
+    return kExitOk;
+  };
+  if (int code = lipm(2, "LIPM example, built-in reference", "lipm-builtin", "")) {
+    return code;
+  }
+  if (reference) {
+    if (int code =
+            lipm(3, "LIPM example, published reference", "lipm-published", reference->string())) {
+      return code;
+    }
+  } else {
+    const std::string why = std::string(kPublishedReference) +
+                            " was found neither relative to the current directory "
+                            "nor to the source tree (" RSTEP_SOURCE_DIR ")";
+    stage(3, count, "LIPM example, published reference: skipped: " + why);
+    md.heading(2, "LIPM example, published reference").paragraph("Skipped: " + why + ".");
+  }
+
+  stage(4, count, "report");
+  const fs::path report = dir / "report.md";
+  if (auto e = ex::writeTextFile(report, md.text())) return fail(app, *e, kExitFailure);
+  std::printf("report: %s\n", report.c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 Command addDemoCommand(CLI::App& parent) {
@@ -117,74 +186,7 @@ Command addDemoCommand(CLI::App& parent) {
   app->add_option("--out", *out, "output directory (created)")
       ->capture_default_str()
       ->type_name("DIR");
-  return {app, [app, out]() -> int {
-            const fs::path dir(*out);
-            const std::optional<fs::path> reference = findPublishedReference();
-            const int count = 4;
-            const auto gnuplot = findGnuplotOrWarn();
-            ex::MarkdownReport md;
-            md.heading(1, "rstep demo")
-                .paragraph("rstep " RSTEP_VERSION
-                           ", the reference implementation of Urbann and "
-                           "Hofmann, \"A Reactive Stepping Algorithm Based on Preview "
-                           "Controller with Observer for Biped Robots\" (IROS 2016).")
-                .paragraph(
-                    "What was run: the gains of the Nao2012 parameter set, then the "
-                    "LIPM example of the paper's section VI-A (algorithm.md section 7): "
-                    "three runs of 400 frames at 100 Hz on the lateral axis, undisturbed, "
-                    "disturbed by CoM measurement errors of -5 mm (frame 170), +3 mm "
-                    "(200) and -3 mm (205) without step modification (Fig. 2), and the "
-                    "same with the reference ZMP modified by Theorem 1 (eq. 26) at the "
-                    "steps of frames 195 and 230 (Fig. 6). Figures: max |p - p_ref| over "
-                    "frames 150..260 (100..400 undisturbed) and the total modification "
-                    "at each step.");
-
-            stage(1, count, "gains: Nao2012 parameters (two DAREs, preview gains, Ge)");
-            auto gains = computePreviewGains(PreviewParameters{});
-            if (!gains) return fail(*app, gains.error(), kExitFailure);
-            std::error_code ec;
-            fs::create_directories(dir, ec);
-            if (ec) return fail(*app, "cannot create " + dir.string() + ": " + ec.message(), 1);
-            if (auto e = ex::writeTextFile(dir / "gains.json", gainsJson(*gains))) {
-              return fail(*app, *e, kExitFailure);
-            }
-            reportGains(md, *gains);
-
-            // One LIPM example run into dir/subdir, and its section of the report.
-            const auto lipm = [&](int index, const std::string& title, const std::string& subdir,
-                                  const std::string& path) -> int {
-              stage(index, count, title + (path.empty() ? "" : " (" + path + ")"));
-              auto result = runLipmExampleWith(path);
-              if (!result) return fail(*app, result.error(), kExitUsage);
-              auto outputs = ex::writeLipmExampleOutputs(*result, dir / subdir, gnuplot);
-              if (!outputs) return fail(*app, outputs.error(), kExitFailure);
-              std::fprintf(stderr, "      wrote %s/: %s\n", (dir / subdir).c_str(),
-                           describeOutputs(*outputs).c_str());
-              reportLipm(md, title, subdir, *result, *outputs, !path.empty());
-              return kExitOk;
-            };
-            if (int code = lipm(2, "LIPM example, built-in reference", "lipm-builtin", "")) {
-              return code;
-            }
-            if (reference) {
-              if (int code = lipm(3, "LIPM example, published reference", "lipm-published",
-                                  reference->string())) {
-                return code;
-              }
-            } else {
-              const std::string why = std::string(kPublishedReference) +
-                                      " was found neither relative to the current directory "
-                                      "nor to the source tree (" RSTEP_SOURCE_DIR ")";
-              stage(3, count, "LIPM example, published reference: skipped: " + why);
-              md.heading(2, "LIPM example, published reference").paragraph("Skipped: " + why + ".");
-            }
-
-            stage(4, count, "report");
-            const fs::path report = dir / "report.md";
-            if (auto e = ex::writeTextFile(report, md.text())) return fail(*app, *e, kExitFailure);
-            std::printf("report: %s\n", report.c_str());
-            return kExitOk;
-          }};
+  return {app, [app, out]() -> int { return runDemo(*app, *out); }};
 }
 
 }  // namespace rstep::app

@@ -199,10 +199,7 @@ bool LipmOutputs::plotsRendered() const {
 
 Expected<LipmOutputs> writeLipmExampleOutputs(const LipmExampleResult& result, const fs::path& dir,
                                               const std::optional<fs::path>& gnuplot) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    return Error{"--out", dir.string(), "must be a directory rstep can create: " + ec.message()};
+  if (auto e = createOutputDirectory(dir)) return *e;
 
   LipmOutputs out{dir / "lipm_example.csv", dir / "summary.json", {}};
   for (const auto& [stem, plot] :

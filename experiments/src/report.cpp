@@ -1,6 +1,7 @@
 #include "rstep/experiments/report.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -64,6 +65,13 @@ std::optional<Error> writeTextFile(const fs::path& path, std::string_view conten
     return fileError(path, ec.message());
   }
   return std::nullopt;
+}
+
+std::optional<Error> createOutputDirectory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!ec) return std::nullopt;
+  return Error{"--out", dir.string(), "must be a directory rstep can create: " + ec.message()};
 }
 
 std::string formatExact(double value) {
@@ -182,8 +190,7 @@ std::optional<fs::path> findProgram(std::string_view name) {
     // An empty entry means the current directory, as for the shell.
     const fs::path candidate = fs::path(dir.empty() ? "." : std::string(dir)) / std::string(name);
     std::error_code ec;
-    if (fs::is_regular_file(candidate, ec) &&
-        (fs::status(candidate, ec).permissions() & fs::perms::others_exec) != fs::perms::none) {
+    if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0) {
       return candidate;
     }
     if (colon == std::string_view::npos) return std::nullopt;

@@ -24,6 +24,9 @@ namespace rstep::experiments {
 /// the file and what the system said.
 std::optional<Error> writeTextFile(const std::filesystem::path& path, std::string_view content);
 
+/// Creates `dir` and its parents if missing. The error names it as the `--out` directory.
+std::optional<Error> createOutputDirectory(const std::filesystem::path& dir);
+
 /// "%.17g": every double printed so that reading it back gives the same double.
 std::string formatExact(double value);
 
