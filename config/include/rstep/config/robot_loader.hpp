@@ -1,2 +1,34 @@
-// Loads a robot description from YAML (being written).
+// Loads a robot description (rstep::RobotDescription) from a YAML file such as
+// data/robots/nao_v5.yaml. docs/robot.md documents every key.
+//
+// The file's layout mirrors the description: the dotted key of a value is the name that errors
+// print, e.g. "legs.joints.HipRoll.min". Every key is required unless docs/robot.md says it is
+// optional (the motor figures of the arm and head joints); an unknown key is refused, so that a
+// typo cannot silently leave a default in place. After parsing, rstep::validate checks the
+// values; its error gets the line of the offending key.
 #pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "rstep/core/expected.hpp"
+#include "rstep/core/robot_description.hpp"
+
+namespace rstep::config {
+
+/// Reads and checks a robot description. Errors (rstep::Error, message() is
+/// "<name> = <value>: <what is allowed>"):
+/// - the file cannot be read: name "file", the path and the system's reason;
+/// - YAML syntax: name "file", the source with line and column, the parser's message;
+/// - a missing key: its dotted name, "(missing)", what it must be and the line of its map;
+/// - a wrong type (e.g. text where a number belongs, a list of the wrong length): its name,
+///   the value with its line, what it must be;
+/// - an unknown key: its name, its line, the keys allowed there;
+/// - a value out of range: rstep::validate's error, with the line appended to the value.
+Expected<RobotDescription> loadRobotDescription(const std::filesystem::path& path);
+
+/// The same from YAML text; `source` names the text in messages (e.g. a file name).
+Expected<RobotDescription> parseRobotDescription(std::string_view yaml,
+                                                 std::string_view source = "<string>");
+
+}  // namespace rstep::config
