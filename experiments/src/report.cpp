@@ -191,7 +191,7 @@ std::optional<fs::path> findProgram(std::string_view name) {
     const fs::path candidate = fs::path(dir.empty() ? "." : std::string(dir)) / std::string(name);
     std::error_code ec;
     if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0) {
-      return candidate;
+      return fs::absolute(candidate, ec);  // absolute: renderPlot runs it from another directory
     }
     if (colon == std::string_view::npos) return std::nullopt;
     dirs.remove_prefix(colon + 1);
@@ -257,6 +257,9 @@ std::string plotData(const LinePlot& plot) {
 
 Expected<RenderedPlot> renderPlot(const LinePlot& plot, const fs::path& dir, std::string_view stem,
                                   const std::optional<fs::path>& gnuplot) {
+  if (plot.series.empty()) {
+    return Error{"plot " + std::string(stem), "no series", "needs at least one series"};
+  }
   for (const Series& series : plot.series) {
     if (series.x.size() != series.y.size()) {
       return Error{

@@ -101,7 +101,8 @@ struct LinePlot {
   int height = 600;
 };
 
-/// Looks `name` up in the directories of PATH, as a shell would; nothing when not found.
+/// Looks `name` up in the directories of PATH, as a shell would: its absolute path, or nothing
+/// when not found.
 std::optional<std::filesystem::path> findProgram(std::string_view name);
 
 /// The gnuplot script that draws `plot` from `data_file` (as written by plotData) into
