@@ -1,3 +1,6 @@
+# rstep_bench: Google Benchmark suite of the per-frame control path and of the gain computation
+# (docs/performance.md). Its own main() adds a standalone mode (--rstep_frames=K) for
+# instruction counts under valgrind, so it links benchmark::benchmark without benchmark_main.
 add_executable(rstep_bench bench_controller.cpp)
-target_link_libraries(rstep_bench PRIVATE rstep::core benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(rstep_bench PRIVATE rstep::core benchmark::benchmark)
 target_compile_options(rstep_bench PRIVATE ${RSTEP_WARNINGS})
