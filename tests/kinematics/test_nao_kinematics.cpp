@@ -86,10 +86,8 @@ Vector3d referenceCom(const JointAngles& q) {
   }
   for (const Side side : kSides) {
     const bool right = side == Side::kRight;
-    for (std::size_t i = 0; i < 6; ++i) {
-      const auto& link = referenceLeg(side, legAngles(q, side))[i];
-      add(link.frame, link.mass);
-    }
+    const std::array<ReferenceLink, 7> leg = referenceLeg(side, legAngles(q, side));
+    for (std::size_t i = 0; i < 6; ++i) add(leg[i].frame, leg[i].mass);
     // Arm: every right joint keeps the left axis (all are pure x, y or z axes).
     const ArmDescription& arm = d.arms;
     const Vector3d offsets[5] = {arm.shoulder_offset,

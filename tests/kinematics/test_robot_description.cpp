@@ -60,7 +60,7 @@ TEST(NaoV5Description, ChainMatchesNaoMd) {
 }
 
 TEST(NaoV5Description, TotalMassIsNaoMdsWithinTheTablesRounding) {
-  // nao.md: total 5.3054 kg; the table's links sum to 5.30535 kg (5 decimals each, 29 links).
+  // nao.md: total 5.3054 kg; the table's links sum to 5.30535 kg (5 decimals each, 25 links).
   EXPECT_NEAR(totalMass(naoV5()), 5.3054, 1e-4);
   EXPECT_NEAR(totalMass(naoV5()), 5.30535, 1e-9);
 }

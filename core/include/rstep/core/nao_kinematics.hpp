@@ -28,6 +28,9 @@
 //    sole position exact too. With the HipYawPitch of step 1 the orientation is then exact
 //    as well; with a HipYawPitch imposed by the other leg only the yaw about the sole normal
 //    can be wrong (5 DoF), which is what is reported as orientation_error.
+// The branch is the walking one: knee bent forward (q3 >= 0), the ankle below the hip in the
+// leg plane, the hip above the ankle seen from the foot. Precondition: the target's rotation
+// is a rotation matrix.
 // Out of reach (|H - A| > l1 + l2 or < |l1 - l2|): the knee is clamped, the leg points at the
 // target. Then every angle is clamped to its range. The result says what was clamped and how
 // far the achieved sole pose (forward kinematics of the returned angles) is from the target.
