@@ -141,10 +141,16 @@ TEST(PreviewBuffer, AddFarBeyondTheWindowChangesNothing) {
   b.initialize(4, 0);
   for (int i = 0; i < 4; ++i) ASSERT_TRUE(b.push(1.0));
   for (std::int64_t from :
-       {std::int64_t{1} << 32, (std::int64_t{1} << 32) + 2, std::int64_t{5} << 40}) {
+       {std::int64_t{1} << 32, (std::int64_t{1} << 32) - 1, (std::int64_t{1} << 32) + 2,
+        std::int64_t{5} << 40, std::numeric_limits<std::int64_t>::max()}) {
     EXPECT_EQ(b.add(from, 0.5), 0) << "from " << from;
     expectMatches(b, {1.0, 1.0, 1.0, 1.0}, 0);
   }
+  for (std::int64_t from :
+       {-(std::int64_t{1} << 32) + 1, std::numeric_limits<std::int64_t>::min()}) {
+    EXPECT_EQ(b.add(from, 0.5), 4) << "from " << from;
+  }
+  expectMatches(b, {2.0, 2.0, 2.0, 2.0}, 0);
 }
 
 TEST(PreviewBuffer, ClearEmptiesAndRebases) {
