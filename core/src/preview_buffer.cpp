@@ -43,11 +43,18 @@ int PreviewBuffer::add(std::int64_t from_frame, double amount) noexcept {
   // overflow nor wrap when narrowed.
   if (from_frame >= endFrame()) return 0;
   const int offset = from_frame <= front_frame_ ? 0 : static_cast<int>(from_frame - front_frame_);
-  int changed = 0;
-  for (int i = offset; i < size_; ++i, ++changed) {
-    write(i, data_[static_cast<std::size_t>(head_ + i)] + amount);
-  }
-  return changed;
+  // The samples [offset, size) sit at [head + offset, head + size) of the mirrored storage;
+  // the part below capacity has its copy capacity above, the part above it capacity below.
+  // Four contiguous loops, which the compiler vectorises.
+  double* d = data_.data();
+  const int first = head_ + offset;
+  const int last = head_ + size_;
+  const int split = std::clamp(capacity_, first, last);
+  for (int i = first; i < split; ++i) d[i] += amount;
+  for (int i = first + capacity_; i < split + capacity_; ++i) d[i] += amount;
+  for (int i = split; i < last; ++i) d[i] += amount;
+  for (int i = split - capacity_; i < last - capacity_; ++i) d[i] += amount;
+  return size_ - offset;
 }
 
 }  // namespace rstep

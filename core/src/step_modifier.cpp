@@ -18,16 +18,17 @@ std::optional<Error> validate(const StepModifierParameters& p, int preview) {
                    "must be finite and >= 0 (m)"};
     }
   }
-  const std::string window = "2.." + std::to_string(preview + 1) + " (frames; Ge(t0) exists for "
-                                                                   "t0 = 2..N+1)";
+  const std::string window = "2.." + std::to_string(preview + 1) +
+                             " (frames; Ge(t0) exists for "
+                             "t0 = 2..N+1)";
   if (p.min_lead < 2 || p.min_lead > preview + 1) {
     return Error{"step_modifier.min_lead", std::to_string(p.min_lead), "must be in " + window};
   }
   const int max_lead = p.max_lead == 0 ? preview - 1 : p.max_lead;
   if (max_lead < p.min_lead || max_lead > preview + 1) {
-    return Error{"step_modifier.max_lead", std::to_string(p.max_lead),
-                 "must be 0 (= N - 1) or in min_lead.." + std::to_string(preview + 1) +
-                     " (frames)"};
+    return Error{
+        "step_modifier.max_lead", std::to_string(p.max_lead),
+        "must be 0 (= N - 1) or in min_lead.." + std::to_string(preview + 1) + " (frames)"};
   }
   return std::nullopt;
 }
@@ -70,12 +71,12 @@ Decision StepModifier::decide(std::int64_t now, const std::array<Eigen::Vector3d
   if (decision.status != 0) return decision;
 
   // Carry s_k over for steps still planned; a step that left the timeline has landed.
-  std::array<Tracked, StepModifierParameters::kMaxSteps> next{};
+  std::array<Tracked, StepModifierParameters::kMaxSteps> next;  // only [0, considered) used
   for (int k = 0; k < considered; ++k) {
     const std::int64_t id = steps[static_cast<std::size_t>(k)].id;
     next[static_cast<std::size_t>(k)] = Tracked{id, {sum(id, 0), sum(id, 1)}};
   }
-  tracked_steps_ = next;
+  std::copy_n(next.begin(), considered, tracked_steps_.begin());
   tracked_ = considered;
 
   if (!parameters_.enabled) return decision;
@@ -90,8 +91,8 @@ Decision StepModifier::decide(std::int64_t now, const std::array<Eigen::Vector3d
     for (int k = 0; k < considered; ++k) {
       const auto& step = steps[static_cast<std::size_t>(k)];
       const std::int64_t t0 = step.begin_frame - now;
-      if (t0 > max_lead_) break;                        // beyond the preview: no later one fits
-      if (t0 < parameters_.min_lead || step.veto[ax]) continue;  // too close or vetoed: defer
+      if (t0 > max_lead_) break;  // beyond the preview: no later one fits
+      if (t0 < parameters_.min_lead || step.veto[ax]) continue;      // too close or vetoed: defer
       const double m = gains_->ge(static_cast<int>(t0)).dot(e[ax]);  // Theorem 1, eq. (26)
       double& s = tracked_steps_[static_cast<std::size_t>(k)].sum[ax];
       if (std::abs(s + m) > parameters_.mmax(axis)) continue;  // too large for step k: defer
