@@ -28,6 +28,8 @@ unsigned AxisController::step(const AxisMeasurement* measurement, AxisFrame& out
     out.error.setZero();
     out.u = 0;
     out.next = xh_;
+    out.integrated_error = v_;
+    out.reference_zmp = xh_(2);  // no reference known: the current ZMP, never stale or NaN
     return kPreviewIncomplete;
   }
   const PreviewGains& g = *gains_;

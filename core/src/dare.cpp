@@ -31,8 +31,8 @@ Evaluation evaluate(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, con
 
 // The residual in the usual form A^T X A - A^T X B K + Q - X, reported to the caller: the
 // Joseph form above can vanish to the last bit at a Newton fixed point and hide the error.
-double usualResidualNorm(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q,
-                         const MatrixXd& x, const MatrixXd& k) {
+double usualResidualNorm(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, const MatrixXd& x,
+                         const MatrixXd& k) {
   return (a.transpose() * x * a - a.transpose() * x * b * k + q - x).norm();
 }
 
@@ -134,8 +134,9 @@ Expected<DareSolution> solveDare(const MatrixXd& a, const MatrixXd& b, const Mat
   const MatrixXd r_start = r_scale > 0 ? MatrixXd(r * (r_scale / r.norm())) : r;
   const MatrixXd x_start = doubling(a, b, q_start, r_start, sol.doubling_iterations);
   if (!x_start.allFinite()) {
-    return fail("doubling diverged", "the DARE must have a stabilising solution (is every "
-                                     "unstable mode reachable by B?)");
+    return fail("doubling diverged",
+                "the DARE must have a stabilising solution (is every "
+                "unstable mode reachable by B?)");
   }
   MatrixXd k = evaluate(a, b, q_start, r_start, x_start).k;
   if (!(spectralRadius(a - b * k) < 1.0)) {

@@ -55,7 +55,13 @@ std::optional<Error> validate(const PreviewParameters& p) {
     return Error{"preview.preview", std::to_string(p.preview),
                  "must be an integer in 2..100000 (frames)"};
   }
-  if (auto e = nonNegative("preview.qe", p.qe)) return e;
+  // qe = 0 leaves the integrator of the augmented system unpenalised on the unit circle: no
+  // stabilising solution exists, so it is refused here with its own name and value.
+  if (!(std::isfinite(p.qe) && p.qe > 0)) {
+    return Error{"preview.qe", formatValue(p.qe),
+                 "must be finite and > 0 (weight; qe = 0 leaves the integrated ZMP error "
+                 "unpenalised and the controller has no stabilising solution)"};
+  }
   if (auto e = nonNegative("preview.qx", p.qx)) return e;
   if (auto e = positive("preview.r", p.r, "weight")) return e;
   if (auto e = definite("observer.ql", p.ql, false)) return e;
@@ -100,10 +106,8 @@ Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) 
   out.gi = k(0);  // K It
   out.gx = k * ft;
   const Eigen::Matrix4d ac = at - bt * (k * at);
-  out.spectral_radius = Eigen::EigenSolver<Eigen::Matrix4d>(ac, false)
-                            .eigenvalues()
-                            .cwiseAbs()
-                            .maxCoeff();
+  out.spectral_radius =
+      Eigen::EigenSolver<Eigen::Matrix4d>(ac, false).eigenvalues().cwiseAbs().maxCoeff();
 
   // Preview gains: Gd_1 = -Gi, X_2 = -Ac^T P It, Gd_j = Bt^T X_j / s, X_{j+1} = Ac^T X_j.
   out.gd.resize(n);
@@ -138,8 +142,8 @@ Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) 
   out.observer_residual = dual->relative_residual;
   out.observer_spectral_radius = dual->spectral_radius;
 
-  if (!out.gd.allFinite() || !out.gx.allFinite() || !std::isfinite(out.gi) ||
-      !out.l.allFinite() || !out.ge_table.allFinite()) {
+  if (!out.gd.allFinite() || !out.gx.allFinite() || !std::isfinite(out.gi) || !out.l.allFinite() ||
+      !out.ge_table.allFinite()) {
     return Error{"preview", "non-finite gains", "the parameters must give finite gains"};
   }
   return out;

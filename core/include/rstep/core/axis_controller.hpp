@@ -19,13 +19,13 @@ struct AxisMeasurement {
 
 /// Signals of one frame of one axis, for the caller and for logging.
 struct AxisFrame {
-  std::int64_t frame = 0;           ///< k, the frame this is
+  std::int64_t frame = 0;                              ///< k, the frame this is
   Eigen::Vector3d observed = Eigen::Vector3d::Zero();  ///< xh[k] = (c, c', p) at frame start
   Eigen::Vector3d error = Eigen::Vector3d::Zero();     ///< e[k] = L (y - Cm xh[k]), eq. (8)
-  double u = 0;                     ///< ZMP rate u[k] [m/s], eq. (5)
+  double u = 0;                                        ///< ZMP rate u[k] [m/s], eq. (5)
   Eigen::Vector3d next = Eigen::Vector3d::Zero();      ///< xh[k+1]
-  double reference_zmp = 0;         ///< p_ref[k+1], the target of next(2) [m]
-  double integrated_error = 0;      ///< v[k+1] = sum of (C xh[i] - p_ref[i]) [m]
+  double reference_zmp = 0;     ///< p_ref[k+1], the target of next(2) [m] (kPreviewIncomplete: p)
+  double integrated_error = 0;  ///< v[k+1] = sum of (C xh[i] - p_ref[i]) [m]
   [[nodiscard]] double targetCom() const { return next(0); }  ///< CoM to command [m]
 };
 

@@ -27,8 +27,8 @@ std::string formatValue(double value);
 template <class T>
 class Expected {
  public:
-  Expected(T value) : storage_(std::move(value)) {}       // NOLINT(google-explicit-constructor)
-  Expected(Error error) : storage_(std::move(error)) {}   // NOLINT(google-explicit-constructor)
+  Expected(T value) : storage_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
+  Expected(Error error) : storage_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
   [[nodiscard]] bool hasValue() const { return storage_.index() == 0; }
   explicit operator bool() const { return hasValue(); }

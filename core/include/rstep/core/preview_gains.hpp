@@ -14,13 +14,13 @@ namespace rstep {
 /// Parameters of the preview controller and observer. Defaults: the "Nao2012" set of the
 /// paper's published example (docs/parameters.md lists every field with unit and range).
 struct PreviewParameters {
-  double g = 9.8;       ///< gravity [m/s^2], > 0
-  double zc = 0.26;     ///< CoM height of the LIPM [m], > 0
-  double dt = 0.01;     ///< control period [s], > 0
-  int preview = 100;    ///< preview length N [frames], 2..100000
-  double qe = 10.0;     ///< weight on the integrated ZMP error, >= 0
-  double qx = 1e-10;    ///< weight on the ZMP (C^T Qx C on the state increment), >= 0
-  double r = 1e-10;     ///< weight on the input (ZMP rate), > 0
+  double g = 9.8;     ///< gravity [m/s^2], > 0
+  double zc = 0.26;   ///< CoM height of the LIPM [m], > 0
+  double dt = 0.01;   ///< control period [s], > 0
+  int preview = 100;  ///< preview length N [frames], 2..100000
+  double qe = 10.0;   ///< weight on the integrated ZMP error, >= 0
+  double qx = 1e-10;  ///< weight on the ZMP (C^T Qx C on the state increment), >= 0
+  double r = 1e-10;   ///< weight on the input (ZMP rate), > 0
   Eigen::Matrix3d ql = Eigen::Matrix3d::Identity();  ///< observer state weight, symmetric PSD
   Eigen::Matrix2d ro = Eigen::Matrix2d::Identity();  ///< observer measurement weight, SPD
 };
@@ -38,17 +38,17 @@ struct PreviewGains {
   PreviewParameters parameters;
   LipmModel model;
 
-  double gi = 0;              ///< integral gain Gi
-  Eigen::RowVector3d gx;      ///< state gain Gx
-  Eigen::VectorXd gd;         ///< preview gains Gd_1..Gd_N (gd[j-1] = Gd_j)
+  double gi = 0;                  ///< integral gain Gi
+  Eigen::RowVector3d gx;          ///< state gain Gx
+  Eigen::VectorXd gd;             ///< preview gains Gd_1..Gd_N (gd[j-1] = Gd_j)
   Eigen::Matrix<double, 3, 2> l;  ///< observer gain L
   /// Step-modification gains: row (t0 - 2) is Ge(t0), t0 = 2..N+1 (N rows).
   Eigen::Matrix<double, Eigen::Dynamic, 3> ge_table;
 
-  Eigen::Matrix4d p;          ///< Riccati solution of the augmented system
-  double residual = 0;        ///< relative residual of the controller DARE
-  double observer_residual = 0;   ///< relative residual of the observer DARE
-  double spectral_radius = 0;     ///< of Ac = At - Bt K At (closed loop, < 1)
+  Eigen::Matrix4d p;                    ///< Riccati solution of the augmented system
+  double residual = 0;                  ///< relative residual of the controller DARE
+  double observer_residual = 0;         ///< relative residual of the observer DARE
+  double spectral_radius = 0;           ///< of Ac = At - Bt K At (closed loop, < 1)
   double observer_spectral_radius = 0;  ///< of A0 - L Cm (< 1)
 
   [[nodiscard]] int preview() const { return parameters.preview; }

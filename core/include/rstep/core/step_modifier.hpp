@@ -29,8 +29,8 @@ struct StepModifierParameters {
 
 /// A future step as the step modifier sees it.
 struct PlannedStep {
-  std::int64_t id = 0;           ///< stable identity of the step while it is planned
-  std::int64_t begin_frame = 0;  ///< T_k: the frame from which its reference ZMP applies
+  std::int64_t id = 0;                     ///< stable identity of the step while it is planned
+  std::int64_t begin_frame = 0;            ///< T_k: the frame from which its reference ZMP applies
   std::array<bool, 2> veto{false, false};  ///< (x, y): the caller forbids modifying it now
 };
 
