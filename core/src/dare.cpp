@@ -117,8 +117,9 @@ Expected<DareSolution> solveDare(const MatrixXd& a, const MatrixXd& b, const Mat
         const double beta = std::abs(pencil.betas()(i));
         if (beta > 1e-12 * std::max(alpha, 1.0) && std::abs(alpha / beta - 1.0) < 1e-7) {
           return fail("a closed-loop eigenvalue of modulus " + formatValue(alpha / beta),
-                      "the DARE must have a stabilising solution: a mode on the unit circle is "
-                      "not penalised by Q (for the preview controller: qe must be > 0)");
+                      "the DARE must have a stabilising solution: a mode on or numerically at the "
+                      "unit circle is not penalised by Q against R (check the ratio of the "
+                      "weights)");
         }
       }
     }

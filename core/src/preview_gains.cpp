@@ -51,9 +51,9 @@ std::optional<Error> validate(const PreviewParameters& p) {
   if (auto e = positive("preview.g", p.g, "m/s^2")) return e;
   if (auto e = positive("preview.zc", p.zc, "m")) return e;
   if (auto e = positive("preview.dt", p.dt, "s")) return e;
-  if (p.preview < 2 || p.preview > 100000) {
+  if (p.preview < 2 || p.preview > 10000) {
     return Error{"preview.preview", std::to_string(p.preview),
-                 "must be an integer in 2..100000 (frames)"};
+                 "must be an integer in 2..10000 (frames)"};
   }
   // qe = 0 leaves the integrator of the augmented system unpenalised on the unit circle: no
   // stabilising solution exists, so it is refused here with its own name and value.
@@ -126,12 +126,19 @@ Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) 
   for (int t0 = n + 1; t0 >= 2; --t0) {
     tail += out.gd(t0 - 2);
     const double denominator = cb * tail;
-    if (!std::isfinite(denominator) || denominator == 0.0) {
-      return Error{"preview.preview", std::to_string(n),
-                   "the preview gains sum to zero at t0 = " + std::to_string(t0) +
-                       ": Ge(t0) of eq. (26) does not exist; use other weights or N"};
-    }
     out.ge_table.row(t0 - 2) = numerator / denominator;
+    if (!std::isfinite(denominator) || denominator == 0.0 ||
+        !out.ge_table.row(t0 - 2).allFinite()) {
+      // Gd_j decays like rho^j: for a very long preview its tail underflows and eq. (26)
+      // would divide by zero.
+      return Error{"preview.preview", std::to_string(n),
+                   "too long for these weights: the preview gains from Gd_" +
+                       std::to_string(t0 - 1) + " on sum to " + formatValue(tail) + " and Ge(" +
+                       std::to_string(t0) +
+                       ") of eq. (26) does not exist; use a "
+                       "shorter preview (Gd_N is " +
+                       formatValue(out.gd(n - 1)) + ")"};
+    }
   }
 
   // Observer (8): L = dlqr(A0^T, Cm^T, Ql, RO)^T.

@@ -88,11 +88,11 @@ double LipmRun::maxZmpError(int first, int last) const {
 }
 
 std::vector<double> builtinWalkInPlaceReference(int samples, double dt) {
-  constexpr double kAmplitude = 0.032;   // lateral ZMP offset over each foot [m]
-  constexpr double kStart = 0.36;        // standing before the first shift [s]
-  constexpr double kShift = 0.19;        // duration of the first shift onto a foot [s]
-  constexpr double kStep = 0.18;         // one step [s]
-  constexpr double kTransfer = 0.12;     // ZMP transfer between the feet within a step [s]
+  constexpr double kAmplitude = 0.032;     // lateral ZMP offset over each foot [m]
+  constexpr double kStart = 0.36;          // standing before the first shift [s]
+  constexpr double kShift = 0.19;          // duration of the first shift onto a foot [s]
+  constexpr double kStep = 0.18;           // one step [s]
+  constexpr double kTransfer = 0.12;       // ZMP transfer between the feet within a step [s]
   constexpr double kFirstCrossing = 0.67;  // time of the first centre crossing [s]
   // Smooth 0 -> 1 with zero slope at both ends (cubic).
   const auto smooth = [](double s) {
@@ -113,7 +113,7 @@ std::vector<double> builtinWalkInPlaceReference(int samples, double dt) {
       const double from = (i % 2 == 0) ? -kAmplitude : kAmplitude;
       y = from - 2.0 * from * smooth(phase / kTransfer);
     }
-    out[static_cast<std::size_t>(f - 1)] = y;
+    out[static_cast<std::size_t>(f - 1)] = y + 0.0;  // + 0.0: no "-0" while standing
   }
   return out;
 }
@@ -159,8 +159,9 @@ Expected<LipmExampleResult> runLipmExample(const LipmExampleInput& input) {
   for (const std::int64_t s : input.step_frames) needed = std::max(needed, s + n);
   if (static_cast<std::int64_t>(input.zmp_ref.size()) < needed) {
     return Error{"zmp_ref", std::to_string(input.zmp_ref.size()) + " samples",
-                 "must cover frame " + std::to_string(needed) + " (frames + N + 1 and every "
-                 "step frame + N)"};
+                 "must cover frame " + std::to_string(needed) +
+                     " (frames + N + 1 and every "
+                     "step frame + N)"};
   }
 
   LipmExampleResult result{input, std::move(gains).value(), {}, {}, {}, {}};

@@ -17,7 +17,7 @@ struct PreviewParameters {
   double g = 9.8;     ///< gravity [m/s^2], > 0
   double zc = 0.26;   ///< CoM height of the LIPM [m], > 0
   double dt = 0.01;   ///< control period [s], > 0
-  int preview = 100;  ///< preview length N [frames], 2..100000
+  int preview = 100;  ///< preview length N [frames], 2..10000
   double qe = 10.0;   ///< weight on the integrated ZMP error, >= 0
   double qx = 1e-10;  ///< weight on the ZMP (C^T Qx C on the state increment), >= 0
   double r = 1e-10;   ///< weight on the input (ZMP rate), > 0

@@ -23,7 +23,7 @@ struct LipmExampleInput {
   /// Reference ZMP p_ref[f] for frames f = 1, 2, ... (element f - 1) [m]. Must cover frame
   /// frames + N + 1 and every step frame + N.
   std::vector<double> zmp_ref;
-  std::string zmp_ref_source = "built-in";  ///< where zmp_ref came from (for reports)
+  std::string zmp_ref_source = "built-in";          ///< where zmp_ref came from (for reports)
   std::vector<std::int64_t> step_frames{195, 230};  ///< planned step frames s_1 < s_2 < ...
   /// Weights of every step but the last; the last takes 1 - (sum of the weights of the steps
   /// that absorbed in the frame).
