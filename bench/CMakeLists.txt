@@ -4,3 +4,9 @@
 add_executable(rstep_bench bench_controller.cpp)
 target_link_libraries(rstep_bench PRIVATE rstep::core benchmark::benchmark)
 target_compile_options(rstep_bench PRIVATE ${RSTEP_WARNINGS})
+
+# Smoke test: every benchmark runs (briefly) and the per-frame path reports no allocation.
+# Figures come from full runs (docs/performance.md), never from this test.
+if(RSTEP_BUILD_TESTS)
+  add_test(NAME BenchSmoke COMMAND rstep_bench --benchmark_min_time=0.001)
+endif()
