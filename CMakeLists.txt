@@ -38,6 +38,7 @@ if(RSTEP_BUILD_APP)
   find_package(CLI11 REQUIRED)
   add_subdirectory(experiments)
   add_subdirectory(app)
+  add_subdirectory(sim)
 endif()
 
 if(RSTEP_BUILD_TESTS)

@@ -11,6 +11,9 @@ add_library(rstep_core
   src/preview_gains.cpp
   src/robot_description.cpp
   src/step_modifier.cpp
+  src/swing_leg.cpp
+  src/orientation_controller.cpp
+  src/sensor_processing.cpp
 )
 add_library(rstep::core ALIAS rstep_core)
 target_include_directories(rstep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -30,3 +30,4 @@ endif()
 
 # Robot description, kinematics (walking-engine issue).
 add_subdirectory(kinematics)
+add_subdirectory(engine_parts)

@@ -1,0 +1,9 @@
+# rstep_sim: plants that close the walking engine's loop (now: the 3D-LIPM plant,
+# docs/plant.md). Depends on the core only.
+add_library(rstep_sim
+  src/lipm_plant.cpp
+)
+add_library(rstep::sim ALIAS rstep_sim)
+target_include_directories(rstep_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rstep_sim PUBLIC rstep::core)
+target_compile_options(rstep_sim PRIVATE ${RSTEP_WARNINGS})
