@@ -216,6 +216,30 @@ void LipmPlant::advance(const Eigen::Vector2d& zmp_begin_in,
     zmp_begin = zmp_;
     zmp_end = zmp_;
   }
+  integratePeriod(zmp_begin, zmp_end);
+  zmp_ = zmp_end;
+  ++frame_;
+
+  // Delay line and noisy measurement.
+  constexpr int kLine = LipmPlantParameters::kMaxDelay + 1;
+  delay_line_[static_cast<std::size_t>(delay_next_)] = Sample{com_, zmp_};
+  const int read = (delay_next_ - p_.delay_frames + kLine) % kLine;
+  delay_next_ = (delay_next_ + 1) % kLine;
+  const Sample& delayed = delay_line_[static_cast<std::size_t>(read)];
+  const double n0 = normal_(rng_);
+  const double n1 = normal_(rng_);
+  const double n2 = normal_(rng_);
+  const double n3 = normal_(rng_);
+  measurement_.com_world =
+      delayed.com + Eigen::Vector2d(n0 * p_.com_noise_std.x(), n1 * p_.com_noise_std.y());
+  measurement_.zmp_world =
+      delayed.zmp + Eigen::Vector2d(n2 * p_.zmp_noise_std.x(), n3 * p_.zmp_noise_std.y());
+
+  checkFall(zmp_begin, zmp_end);
+}
+
+void LipmPlant::integratePeriod(const Eigen::Vector2d& zmp_begin,
+                                const Eigen::Vector2d& zmp_end) noexcept {
   const double t0 = static_cast<double>(frame_) * p_.dt;
   const double t1 = static_cast<double>(frame_ + 1) * p_.dt;
   const Eigen::Vector2d rate = (zmp_end - zmp_begin) / p_.dt;
@@ -261,25 +285,30 @@ void LipmPlant::advance(const Eigen::Vector2d& zmp_begin_in,
     }
     if (e < t1 && e > a) applyImpulsesAt(e);
   }
-  zmp_ = zmp_end;
-  ++frame_;
+}
 
-  // Delay line and noisy measurement.
-  constexpr int kLine = LipmPlantParameters::kMaxDelay + 1;
-  delay_line_[static_cast<std::size_t>(delay_next_)] = Sample{com_, zmp_};
-  const int read = (delay_next_ - p_.delay_frames + kLine) % kLine;
-  delay_next_ = (delay_next_ + 1) % kLine;
-  const Sample& delayed = delay_line_[static_cast<std::size_t>(read)];
-  const double n0 = normal_(rng_);
-  const double n1 = normal_(rng_);
-  const double n2 = normal_(rng_);
-  const double n3 = normal_(rng_);
-  measurement_.com_world =
-      delayed.com + Eigen::Vector2d(n0 * p_.com_noise_std.x(), n1 * p_.com_noise_std.y());
-  measurement_.zmp_world =
-      delayed.zmp + Eigen::Vector2d(n2 * p_.zmp_noise_std.x(), n3 * p_.zmp_noise_std.y());
-
-  checkFall(zmp_begin, zmp_end);
+Eigen::Vector2d LipmPlant::advanceToCom(const Eigen::Vector2d& com_target_world) noexcept {
+  if (!com_target_world.allFinite()) {
+    advance(zmp_);  // counted as a bad command, ZMP held
+    ++bad_commands_;
+    return zmp_;
+  }
+  // The end CoM is affine in the (constant) ZMP: c_end(p) = c_end(0) + (c_end(1) - c_end(0)) p
+  // per axis, pushes included. Evaluate it with two trial integrations from a saved state.
+  const Eigen::Vector2d com = com_;
+  const Eigen::Vector2d velocity = velocity_;
+  auto endCom = [&](const Eigen::Vector2d& zmp) {
+    integratePeriod(zmp, zmp);
+    const Eigen::Vector2d end = com_;
+    com_ = com;
+    velocity_ = velocity;
+    return end;
+  };
+  const Eigen::Vector2d at_zero = endCom(Eigen::Vector2d::Zero());
+  const Eigen::Vector2d slope = endCom(Eigen::Vector2d::Ones()) - at_zero;  // 1 - cosh(w dt) < 0
+  const Eigen::Vector2d zmp = (com_target_world - at_zero).cwiseQuotient(slope);
+  advance(zmp.allFinite() ? zmp : zmp_);
+  return zmp_;
 }
 
 void LipmPlant::checkFall(const Eigen::Vector2d& zmp_begin,

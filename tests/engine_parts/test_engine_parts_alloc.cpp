@@ -100,7 +100,11 @@ TEST(EnginePartsAllocations, NoneAfterCreate) {
     context.loaded = {k % 2 == 0, true};
     context.target_com_world = {plant.com().x(), plant.com().y(), o.com_height};
     sensors.process(frame, context, measured);
-    plant.advance({0.0, 0.0}, {0.001 * std::sin(0.05 * k), 0.0});
+    if (k % 3 == 0) {
+      plant.advanceToCom(plant.com() + Eigen::Vector2d(1e-5, 0.0));
+    } else {
+      plant.advance({0.0, 0.0}, {0.001 * std::sin(0.05 * k), 0.0});
+    }
     if (plant.fell()) plant.reset({0, 0}, {0, 0}, {0, 0});
     sink += s.position_world.z() + measured.com_world.x() + plant.measurement().zmp_world.x() +
             sim::distanceOutside(polygon, plant.capturePoint());

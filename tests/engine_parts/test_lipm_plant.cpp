@@ -82,6 +82,29 @@ TEST(LipmPlant, ClosedFormMatchesAFineIntegration) {
   EXPECT_NEAR(plant.time(), 0.4, 1e-12);
 }
 
+TEST(LipmPlant, DrivenByTheCommandedComItNeedsTheZmpThatProducedIt) {
+  // Plant a follows a ZMP sequence; plant b is given a's CoM as the command: it must find the
+  // same ZMP (the ZMP the LIPM needs to follow that CoM), pushes included.
+  const std::vector<Push> pushes{{PushKind::kImpulse, 0.155, {1.0, -0.5}, 0.0},
+                                 {PushKind::kForce, 0.2, {2.0, 1.0}, 0.05}};
+  LipmPlant a = makePlant({}, pushes);
+  LipmPlant b = makePlant({}, pushes);
+  a.reset({0.0, 0.01}, {0.05, 0.0}, {0.0, 0.0});
+  b.reset({0.0, 0.01}, {0.05, 0.0}, {0.0, 0.0});
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector2d zmp(0.01 * std::sin(0.3 * k), 0.02 * std::cos(0.1 * k));
+    a.advance(zmp);
+    const Eigen::Vector2d needed = b.advanceToCom(a.com());
+    ASSERT_NEAR((needed - zmp).norm(), 0.0, 1e-9) << k;
+    ASSERT_NEAR((b.com() - a.com()).norm(), 0.0, 1e-12) << k;
+    ASSERT_NEAR((b.comVelocity() - a.comVelocity()).norm(), 0.0, 1e-10) << k;
+  }
+  EXPECT_EQ(b.badCommands(), 0);
+  b.advanceToCom({std::nan(""), 0.0});
+  EXPECT_EQ(b.badCommands(), 1);
+  EXPECT_TRUE(b.com().allFinite());
+}
+
 TEST(LipmPlant, AnImpulseChangesTheVelocityByJOverM) {
   LipmPlantParameters p;
   const double tp = 0.1234;

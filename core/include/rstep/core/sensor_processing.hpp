@@ -57,7 +57,7 @@ struct SensorFrame {
   JointAngles joint_angles{};                                         ///< by Joint [rad]
   Eigen::Vector2d body_angle = Eigen::Vector2d::Zero();               ///< IMU (roll, pitch) [rad]
   Eigen::Vector3d gyro_torso = Eigen::Vector3d::Zero();               ///< angular velocity [rad/s]
-  Eigen::Vector3d accelerometer_torso{0.0, 0.0, 9.81};                ///< [m/s^2]
+  Eigen::Vector3d accelerometer_torso{0.0, 0.0, 9.80665};             ///< [m/s^2]
   std::array<std::array<double, kFsrCount>, kSideCount> fsr_force{};  ///< by Side, Fsr [N]
   double timestamp = 0;                                               ///< [s]
 };

@@ -2,8 +2,9 @@
 // (issue 3 item 10; docs/plant.md states the model, the pushes, the noise and the fall
 // criterion).
 //
-// Model, per horizontal axis (x, y independent), with the ZMP p commanded by the engine and an
-// external horizontal force F on the mass M:
+// Model, per horizontal axis (x, y independent), with the ZMP p commanded by the engine (or
+// the ZMP needed to follow a commanded CoM, advanceToCom()) and an external horizontal force F
+// on the mass M:
 //
 //     c'' = omega^2 (c - p) + F / M,    omega = sqrt(g / zc)
 //
@@ -126,6 +127,14 @@ class LipmPlant {
   /// is replaced by the last one (and counted in badCommands()).
   void advance(const Eigen::Vector2d& zmp_begin, const Eigen::Vector2d& zmp_end) noexcept;
 
+  /// Driven by the commanded CoM instead: one period with the constant ZMP that brings the CoM
+  /// to `com_target_world` at the end of the period (pushes of the period included), i.e. the
+  /// ZMP the LIPM would need to follow the command; returns that ZMP. It is
+  ///     p = (c_target - c0 cosh(w dt) - (v0 / w) sinh(w dt)) / (1 - cosh(w dt))
+  /// (without pushes; with pushes the force's effect is removed first). Sensitive by design: a
+  /// CoM command that is not smooth needs a large ZMP, which the fall test then sees.
+  Eigen::Vector2d advanceToCom(const Eigen::Vector2d& com_target_world) noexcept;
+
   [[nodiscard]] const PlantMeasurement& measurement() const noexcept { return measurement_; }
   [[nodiscard]] const Eigen::Vector2d& com() const noexcept { return com_; }
   [[nodiscard]] const Eigen::Vector2d& comVelocity() const noexcept { return velocity_; }
@@ -148,6 +157,7 @@ class LipmPlant {
   explicit LipmPlant(const LipmPlantParameters& parameters) noexcept;
   void integrate(double duration, const Eigen::Vector2d& zmp_begin, const Eigen::Vector2d& zmp_rate,
                  const Eigen::Vector2d& force) noexcept;
+  void integratePeriod(const Eigen::Vector2d& zmp_begin, const Eigen::Vector2d& zmp_end) noexcept;
   void checkFall(const Eigen::Vector2d& zmp_begin, const Eigen::Vector2d& zmp_end) noexcept;
 
   LipmPlantParameters p_;
