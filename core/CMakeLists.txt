@@ -14,6 +14,9 @@ add_library(rstep_core
   src/swing_leg.cpp
   src/orientation_controller.cpp
   src/sensor_processing.cpp
+  src/walking_parameters.cpp
+  src/pattern_generator.cpp
+  src/zmp_generator.cpp
 )
 add_library(rstep::core ALIAS rstep_core)
 target_include_directories(rstep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

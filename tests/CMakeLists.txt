@@ -31,3 +31,4 @@ endif()
 # Robot description, kinematics (walking-engine issue).
 add_subdirectory(kinematics)
 add_subdirectory(engine_parts)
+add_subdirectory(walking)
