@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "rstep/core/pattern_generator.hpp"
+#include "rstep/core/preview_gains.hpp"
+#include "rstep/core/step_modifier.hpp"
 #include "rstep/core/walking_parameters.hpp"
 #include "rstep/core/zmp_generator.hpp"
 #include "walking_test_support.hpp"
@@ -596,6 +598,42 @@ TEST(PatternGenerator, RandomModificationsKeepFeetAndZmpValid) {
                                       test::soleCorners(p.foot, s.other_world, opposite(s.side))));
     }
   }
+}
+
+TEST(PatternGenerator, AVetoedStepIsDeferredByAlgorithm1) {
+  // Sidestepping left: the left steps open the stance (room both ways in y), the right ones
+  // close it to the minimum (vetoed in y without a probe). Algorithm 1, fed with the
+  // timeline, gives a lateral error to the next open step and skips the closing ones.
+  auto gains = computePreviewGains(PreviewParameters{});
+  ASSERT_TRUE(gains.hasValue());
+  StepModifierParameters mp;
+  mp.kmax = 4;
+  auto modifier = StepModifier::create(mp, gains.value());
+  ASSERT_TRUE(modifier.hasValue());
+  auto w = makeWalker();
+  runWalk(w, 700, [](std::int64_t) { return walking(0, 0.1, 0); });
+  std::array<PlannedStep, 8> planned{};
+  const int n = w.plan.plannedSteps(planned);
+  ASSERT_GE(n, 4);
+  int first_open = -1;
+  for (int i = 0; i < n; ++i) {
+    const auto& ps = planned[static_cast<std::size_t>(i)];
+    const Footstep& st = w.plan.step(w.plan.indexOf(ps.id));
+    EXPECT_EQ(ps.veto[1], st.side == Side::kRight) << i;
+    if (first_open < 0 && !ps.veto[1] && ps.begin_frame - w.plan.now() >= mp.min_lead) {
+      first_open = i;
+    }
+  }
+  ASSERT_GE(first_open, 0);
+  const std::array<Eigen::Vector3d, 2> e{Eigen::Vector3d::Zero(), Eigen::Vector3d(1e-4, 1e-4, 0)};
+  const Decision d =
+      modifier.value().decide(w.plan.now(), e, {planned.data(), static_cast<std::size_t>(n)});
+  ASSERT_EQ(d.count, 1);
+  EXPECT_EQ(d.items[0].axis, 1);
+  EXPECT_EQ(d.items[0].step_id, planned[static_cast<std::size_t>(first_open)].id);
+  const auto applied = w.plan.applyModification(d.items[0].step_id, 1, d.items[0].amount);
+  ASSERT_TRUE(applied);
+  EXPECT_NEAR(applied.amount, d.items[0].amount, 1e-15);
 }
 
 TEST(PatternGenerator, ResetReturnsToStandingAndInstancesAreIndependent) {
