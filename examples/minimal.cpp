@@ -8,8 +8,8 @@
 
 int main() {
   // Gains are computed here, from the parameters (defaults: the paper's Nao2012 set).
-  auto created = rstep::PreviewController::create(rstep::PreviewParameters{},
-                                                  rstep::StepModifierParameters{});
+  auto created =
+      rstep::PreviewController::create(rstep::PreviewParameters{}, rstep::StepModifierParameters{});
   if (!created) {
     std::fprintf(stderr, "%s\n", created.error().message().c_str());
     return 2;
@@ -36,7 +36,8 @@ int main() {
     const std::array<rstep::AxisMeasurement, 2> measured{
         {{plant[0](0), plant[0](2)}, {plant[1](0), plant[1](2)}}};
     controller.step(&measured, steps, out);  // no allocation, no exception
-    for (int i = 0; i < 2; ++i) plant[i] = gains.model.a0 * plant[i] + gains.model.b * out.axes[i].u;
+    for (int i = 0; i < 2; ++i)
+      plant[i] = gains.model.a0 * plant[i] + gains.model.b * out.axes[i].u;
     for (int i = 0; i < out.decision.count; ++i) {
       const rstep::Modification& m = out.decision.items[i];
       shift[m.axis] += m.amount;
