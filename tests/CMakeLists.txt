@@ -11,6 +11,13 @@ function(rstep_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# An "allocates nothing" test: its own executable, with the global operator new replaced by
+# the counting one of support/counting_new.cpp.
+function(rstep_alloc_test name)
+  rstep_test(${name} ${ARGN} ${PROJECT_SOURCE_DIR}/tests/support/counting_new.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+endfunction()
+
 rstep_test(test_core
   test_dare.cpp
   test_preview_gains.cpp

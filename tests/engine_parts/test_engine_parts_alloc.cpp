@@ -3,46 +3,18 @@
 // the LIPM plant (pushes, noise, delay, fall test), under a replaced global operator new.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <new>
 #include <vector>
 
+#include "counting_new.hpp"
 #include "engine_parts_support.hpp"
 #include "rstep/core/orientation_controller.hpp"
 #include "rstep/core/sensor_processing.hpp"
 #include "rstep/core/swing_leg.hpp"
 #include "rstep/sim/lipm_plant.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return operator new(size, alignment);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace rstep {
 namespace {
@@ -72,7 +44,7 @@ TEST(EnginePartsAllocations, NoneAfterCreate) {
   MeasuredState measured;
   double sink = 0;
 
-  const long before = g_allocations.load();
+  const long before = test::allocationCount();
   ASSERT_TRUE(plant.setSupportPolygon(polygon));
   sink += sim::convexHull(polygon, hull);
   for (int k = 0; k < 3000; ++k) {
@@ -109,16 +81,16 @@ TEST(EnginePartsAllocations, NoneAfterCreate) {
     sink += s.position_world.z() + measured.com_world.x() + plant.measurement().zmp_world.x() +
             sim::distanceOutside(polygon, plant.capturePoint());
   }
-  const long after = g_allocations.load();
+  const long after = test::allocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(EnginePartsAllocations, TheCounterCounts) {
-  const long before = g_allocations.load();
+  const long before = test::allocationCount();
   int* volatile p = new int(3);  // volatile: the allocation cannot be elided
   delete p;
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(test::allocationCount() - before, 1);
 }
 
 }  // namespace

@@ -4,18 +4,16 @@ if(NOT TARGET rstep::config)
   return()
 endif()
 
-function(rstep_kinematics_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE rstep::core rstep::config GTest::gtest GTest::gtest_main)
-  target_compile_options(${name} PRIVATE ${RSTEP_WARNINGS})
-  # data/robots/nao_v5.yaml is found from the source tree.
+# data/robots/nao_v5.yaml is found from the source tree.
+function(rstep_kinematics_setup name)
+  target_link_libraries(${name} PRIVATE rstep::config)
   target_compile_definitions(${name} PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-rstep_kinematics_test(test_kinematics
+rstep_test(test_kinematics
   test_robot_description.cpp
   test_nao_kinematics.cpp
 )
-# Counts heap allocations by replacing the global operator new: its own executable.
-rstep_kinematics_test(test_kinematics_alloc test_kinematics_alloc.cpp)
+rstep_kinematics_setup(test_kinematics)
+rstep_alloc_test(test_kinematics_alloc test_kinematics_alloc.cpp)
+rstep_kinematics_setup(test_kinematics_alloc)

@@ -3,40 +3,12 @@
 // replaced global operator new that counts allocations.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 #include <random>
 
+#include "counting_new.hpp"
 #include "kinematics_test_support.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return operator new(size, alignment);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace rstep {
 namespace {
@@ -57,7 +29,7 @@ TEST(KinematicsAllocations, NoneAfterCreate) {
   JointAngles q{};
   double sink = 0;
 
-  const long before = g_allocations.load();
+  const long before = test::allocationCount();
   for (std::size_t i = 0; i + 1 < targets.size(); ++i) {
     const Side side = i % 2 ? Side::kRight : Side::kLeft;
     const LegIkResult one = k.solveLeg(side, targets[i]);
@@ -69,16 +41,16 @@ TEST(KinematicsAllocations, NoneAfterCreate) {
     sink += k.ankleInTorso(side, fixed.angles).translation().y();
     sink += k.comInTorso(q).z();
   }
-  const long after = g_allocations.load();
+  const long after = test::allocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(KinematicsAllocations, TheCounterCounts) {
-  const long before = g_allocations.load();
+  const long before = test::allocationCount();
   int* volatile p = new int(3);  // volatile: the allocation cannot be elided
   delete p;
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(test::allocationCount() - before, 1);
 }
 
 }  // namespace

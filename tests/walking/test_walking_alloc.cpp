@@ -2,8 +2,8 @@
 // plannedSteps, vetoFor, applyModification, stanceAt, state, and ZmpGenerator::referenceAt and
 // fill, over walks with starts, stops, turns and modifications.
 //
-// This executable replaces the global allocation functions by counting ones (std::malloc
-// underneath); counting is switched on only around the frames under test.
+// This executable links tests/support/counting_new.cpp, which replaces the global allocation
+// functions by counting ones; the tests compare the count around the frames under test.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -13,57 +13,22 @@
 #include <cstdlib>
 #include <new>
 
+#include "counting_new.hpp"
 #include "rstep/core/pattern_generator.hpp"
 #include "rstep/core/step_modifier.hpp"
 #include "rstep/core/walking_parameters.hpp"
 #include "rstep/core/zmp_generator.hpp"
 
-namespace {
-
-bool g_count = false;
-long g_allocations = 0;
-
-void* countedAllocation(std::size_t size) {
-  if (g_count) ++g_allocations;
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-void* countedAligned(std::size_t size, std::align_val_t alignment) {
-  if (g_count) ++g_allocations;
-  const auto a = static_cast<std::size_t>(alignment);
-  void* p = std::aligned_alloc(a, (size + a - 1) / a * a + (size == 0 ? a : 0));
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return countedAllocation(size); }
-void* operator new[](std::size_t size) { return countedAllocation(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return countedAligned(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return countedAligned(size, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
 namespace rstep {
 namespace {
 
 TEST(WalkingAllocation, TheCounterSeesAnAllocation) {
-  g_allocations = 0;
-  g_count = true;
+  const long before = test::allocationCount();
   auto* p = new int(3);
   asm volatile("" : : "g"(p) : "memory");
-  g_count = false;
+  const long after = test::allocationCount();
   delete p;
-  EXPECT_EQ(g_allocations, 1);
+  EXPECT_EQ(after - before, 1);
 }
 
 TEST(WalkingAllocation, NoFrameAllocates) {
@@ -79,8 +44,7 @@ TEST(WalkingAllocation, NoFrameAllocates) {
   std::array<double, 100> window_y{};
   double checksum = 0;
 
-  g_allocations = 0;
-  g_count = true;
+  const long before = test::allocationCount();
   for (int trial = 0; trial < 2; ++trial) {
     plan.reset(Pose2{0.1 * trial, 0, 0.2 * trial}, 0);
     for (std::int64_t k = 0; k < 4000; ++k) {
@@ -100,8 +64,7 @@ TEST(WalkingAllocation, NoFrameAllocates) {
       checksum += plan.stanceAt(k).left_world.x;
     }
   }
-  g_count = false;
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(test::allocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(checksum));
 }
 
