@@ -45,13 +45,10 @@
 
 #include "rstep/core/expected.hpp"
 #include "rstep/core/robot_description.hpp"
+#include "rstep/core/side.hpp"
 
 namespace rstep {
 
-enum class Side : std::uint8_t { kLeft, kRight };
-inline constexpr std::size_t kSideCount = 2;
-constexpr std::size_t index(Side side) { return static_cast<std::size_t>(side); }
-constexpr Side other(Side side) { return side == Side::kLeft ? Side::kRight : Side::kLeft; }
 
 /// All joints of the Nao H25, in the order of the robot's own software (NAOqi's body joint
 /// list). This is the joint order of rstep: JointAngles, logs and commands use it.

@@ -10,17 +10,12 @@
 #include <vector>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/side.hpp"
 #include "rstep/core/step_modifier.hpp"
 #include "rstep/core/walking_parameters.hpp"
 
 namespace rstep {
 
-/// Which foot. The value is the sign of the foot's lateral side (left = +y).
-enum class Side : std::int8_t { kRight = -1, kLeft = 1 };
-constexpr double sign(Side side) noexcept { return side == Side::kLeft ? 1.0 : -1.0; }
-constexpr Side opposite(Side side) noexcept {
-  return side == Side::kLeft ? Side::kRight : Side::kLeft;
-}
 
 /// A pose on the ground: position [m] and yaw [rad], world frame.
 struct Pose2 {
