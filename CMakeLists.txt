@@ -41,6 +41,19 @@ if(RSTEP_BUILD_APP)
   add_subdirectory(sim)
 endif()
 
+# The MPC baseline with automatic footstep placement (Herdt et al. 2010) and its QP solver;
+# depends on the core (and the LIPM plant for walking).
+option(RSTEP_BUILD_MPC "Build rstep_mpc (MPC baseline, active-set QP solver)" ON)
+if(RSTEP_BUILD_APP AND RSTEP_BUILD_MPC AND EXISTS ${PROJECT_SOURCE_DIR}/mpc/CMakeLists.txt)
+  add_subdirectory(mpc)
+endif()
+
+# The simulated Nao in MuJoCo 2.2.2 (libmujoco-dev); depends on the core.
+option(RSTEP_BUILD_MUJOCO "Build rstep_mujoco (the Nao in MuJoCo)" ON)
+if(RSTEP_BUILD_APP AND RSTEP_BUILD_MUJOCO AND EXISTS ${PROJECT_SOURCE_DIR}/sim/mujoco/CMakeLists.txt)
+  add_subdirectory(sim/mujoco)
+endif()
+
 if(RSTEP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

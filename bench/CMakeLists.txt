@@ -10,3 +10,10 @@ target_compile_options(rstep_bench PRIVATE ${RSTEP_WARNINGS})
 if(RSTEP_BUILD_TESTS)
   add_test(NAME BenchSmoke COMMAND rstep_bench --benchmark_min_time=0.001)
 endif()
+
+# Benchmarks of the optional targets (each folder guards on its target).
+foreach(part mpc mujoco)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

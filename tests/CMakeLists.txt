@@ -39,3 +39,10 @@ endif()
 add_subdirectory(kinematics)
 add_subdirectory(engine_parts)
 add_subdirectory(walking)
+
+# Suites of the optional targets (each folder guards on its target).
+foreach(part mpc mujoco)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
