@@ -11,6 +11,7 @@ packages=(
   libcli11-dev           # the rstep command line
   libyaml-cpp-dev        # rstep_config: YAML robot descriptions
   gnuplot-nox            # PNG plots of the experiments
+  coinor-libipopt-dev    # tests/mpc: Ipopt cross-checks the MPC's QP solver
   libmujoco-dev          # rstep_mujoco: the simulated Nao (MuJoCo 2.2.2)
   libglfw3-dev xvfb xauth ffmpeg  # rstep_mujoco: off-screen video (GLFW under Xvfb, encoding)
 )
