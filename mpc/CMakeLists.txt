@@ -1,0 +1,9 @@
+# rstep_mpc: the MPC baseline with automatic footstep placement (Herdt et al. 2010) and its dense
+# active-set QP solver (docs/mpc.md). Depends on the core (Eigen) only.
+add_library(rstep_mpc
+  src/qp_solver.cpp
+)
+add_library(rstep::mpc ALIAS rstep_mpc)
+target_include_directories(rstep_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rstep_mpc PUBLIC rstep::core)
+target_compile_options(rstep_mpc PRIVATE ${RSTEP_WARNINGS})
