@@ -1,0 +1,98 @@
+// The Nao in MuJoCo 2.2.2: an MJCF model generated from the robot description (the one source
+// of truth shared with NaoKinematics), and loading it.
+//
+// Layout of the generated model (docs/simulation.md has the details and every option):
+// - world frame: x forward, y left, z up; the floor is the plane z = 0.
+// - body "torso" with a free joint; its frame is the torso frame of robot_description.hpp.
+//   Every link is a body whose frame sits at its joint's point with no rotation in the zero
+//   pose, so the description's joint axes and link CoMs are used as given (right side mirrored
+//   with mirrored(): roll/yaw joints keep the axis and negate the range, so the MuJoCo joint
+//   angle is the Nao's angle on both sides).
+// - names: joints as kJointNames (e.g. "LKneePitch"), bodies "torso", "<L|R>_<link>" (e.g.
+//   "L_thigh"), "neck", "head"; sole sites "L_sole"/"R_sole" (sole frame), FSR sites
+//   "L_fsr_front_left", ...; IMU site "imu"; sole geoms "L_sole_geom"/"R_sole_geom".
+// - each link has an explicit <inertial>: the description's mass at its CoM, with the
+//   diagonal inertia of a uniform box of the link's size (linkBoxSize(), documented).
+// - the two HipYawPitch joints are coupled by a joint equality (RHipYawPitch = LHipYawPitch)
+//   and only LHipYawPitch has an actuator (one motor).
+// - position servos (kp) on every joint but RHipYawPitch, ctrlrange = joint range, forcerange =
+//   +- max_torque; joint damping and armature model the gearbox.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "rstep/core/expected.hpp"
+#include "rstep/core/robot_description.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace rstep::mujoco {
+
+/// A 5 mm x 5 mm bar lying on the floor (paper experiment E).
+struct BeamOptions {
+  Eigen::Vector2d center_world = Eigen::Vector2d(0.15, 0.0);  ///< [m]
+  double yaw = 0.0;                                           ///< bar axis from world y [rad]
+  double length = 1.0;                                        ///< [m], (0, 10]
+  double width = 0.005;                                       ///< cross-section side [m]
+};
+
+/// A pendulum on a hinge that can hit the chest (paper experiment D). The bob is a sphere at
+/// the end of a massless rod; its pivot is a mocap body placed when the pendulum is released
+/// (NaoSimulation::releasePendulum).
+struct PendulumOptions {
+  double mass = 1.0;     ///< bob mass [kg], (0, 20]
+  double length = 0.5;   ///< pivot to bob centre [m], [0.1, 3]
+  double radius = 0.04;  ///< bob radius [m], [0.005, 0.2]
+};
+
+/// Options of the generated model. docs/simulation.md has the table (unit, default, range).
+struct ModelOptions {
+  double timestep = 0.001;           ///< physics step [s], [0.0002, 0.002]
+  double kp = 40.0;                  ///< servo stiffness [N m/rad], (0, 1000]
+  double damping = 0.3;              ///< joint damping [N m s/rad], [0, 100]
+  double armature = 0.003;           ///< reflected rotor inertia [kg m^2], [0, 1]
+  double frictionloss = 0.0;         ///< joint dry friction [N m], [0, 10]
+  double foot_friction = 1.0;        ///< sliding friction of soles, floor, beam, [0.05, 5]
+  double arm_head_max_torque = 1.5;  ///< torque limit where the description has none [N m],
+                                     ///< (0, 100]
+  std::optional<BeamOptions> beam;
+  std::optional<PendulumOptions> pendulum;
+};
+
+/// Names the option ("mujoco.kp", ...), its value and range, or nullopt.
+std::optional<Error> validate(const ModelOptions& options);
+
+/// The MJCF text of the Nao for MuJoCo 2.2.2. Preconditions: validate(description) and
+/// validate(options) pass (create() of NaoSimulation checks both).
+std::string naoMjcf(const RobotDescription& description, const ModelOptions& options);
+
+/// The torso's collision box in the torso frame (centre, half sides) [m]: the pendulum aims at
+/// its surface.
+inline const Eigen::Vector3d kTorsoBoxCenter{-0.01, 0.0, 0.03};
+inline const Eigen::Vector3d kTorsoBoxHalf{0.05, 0.07, 0.09};
+
+/// The box whose uniform-density inertia a link gets (full side lengths x, y, z) [m].
+Eigen::Vector3d linkBoxSize(std::string_view link);
+
+struct ModelDeleter {
+  void operator()(mjModel_* model) const noexcept;
+};
+struct DataDeleter {
+  void operator()(mjData_* data) const noexcept;
+};
+using ModelPtr = std::unique_ptr<mjModel_, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData_, DataDeleter>;
+
+/// Compiles MJCF text with mj_loadXML (through a virtual file, nothing written to disk).
+/// Error: parameter "mujoco.model", MuJoCo's message.
+Expected<ModelPtr> loadMjcf(const std::string& xml);
+
+/// A fresh mjData for a model (never null: MuJoCo aborts on allocation failure).
+DataPtr makeData(const mjModel_* model);
+
+}  // namespace rstep::mujoco

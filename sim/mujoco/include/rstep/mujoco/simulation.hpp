@@ -1,0 +1,221 @@
+// The simulated Nao: the MuJoCo model of model.hpp driven at the control period by joint
+// commands, with the robot's sensors (SensorFrame), disturbances and fall detection.
+//
+// One control period (step()): for each physics step of ModelOptions::timestep (control_period
+// / timestep of them), the servo targets move towards the command (at most max_speed * dt per
+// physics step when limit_speed), the active force pulses are written to the torso's
+// xfrc_applied, the pendulum is held, released or caught, mj_step runs, and the fall criterion
+// is checked. Then the sensors are sampled (sensors() returns them delay_frames periods later).
+//
+// Sensors (docs/simulation.md): joint encoders quantised to encoder_resolution; body angles
+// (roll, pitch) of the IMU's orientation, R = Rz(yaw) Ry(pitch) Rx(roll); gyro and
+// accelerometer of the IMU site (the accelerometer reads +g upwards at rest); FSRs: each sole's
+// contact forces reduced to its normal force and centre of pressure, shared among the four FSRs
+// by bilinear weights over their quadrilateral, so the FSRs' CoP equals the contact CoP (a CoP
+// outside the quadrilateral reads on its border, as real FSRs would). Gaussian noise (seeded
+// std::mt19937_64, a fixed number of draws per frame) is added before quantisation.
+//
+// Fall criterion: the torso's z axis tilts more than fall_tilt from the vertical, or a robot
+// geom other than a sole touches the floor or the beam. The first such physics step's time is
+// the fall time; the simulation keeps running after a fall.
+//
+// Deterministic: the same options (seed included) and commands give the same SensorFrames.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "rstep/core/expected.hpp"
+#include "rstep/core/nao_kinematics.hpp"
+#include "rstep/core/robot_description.hpp"
+#include "rstep/core/sensor_processing.hpp"
+#include "rstep/core/side.hpp"
+#include "rstep/mujoco/model.hpp"
+
+namespace rstep::mujoco {
+
+/// A horizontal (or any) force on the torso, constant over [start, start + duration).
+struct Push {
+  double start = 0;                                       ///< [s] since reset(), >= 0
+  Eigen::Vector3d force_world = Eigen::Vector3d::Zero();  ///< [N], |F| <= 1000
+  double duration = 0.1;                                  ///< [s], (0, 10]
+
+  [[nodiscard]] Eigen::Vector3d impulseWorld() const { return force_world * duration; }
+  /// Horizontal direction of the force, atan2(Fy, Fx) [rad]: pi is a push from the front
+  /// (towards -x, the robot tips over its heels).
+  [[nodiscard]] double azimuth() const { return std::atan2(force_world.y(), force_world.x()); }
+};
+
+/// "20 N for 0.5 s towards azimuth 180 deg (from the front): impulse 10 N s".
+std::string describe(const Push& push);
+
+/// When and how the pendulum (ModelOptions::pendulum) is released.
+struct PendulumRelease {
+  double time = 1.0;                  ///< release time [s] since reset(), >= 0
+  double momentum = 1.13;             ///< bob momentum when it touches the chest [N s], (0, 20]
+  double azimuth = std::numbers::pi;  ///< direction of the bob's velocity at the hit [rad];
+                                      ///< pi: from the front, towards -x
+  double hit_height = 0.05;           ///< hit point above the torso origin [m], [-0.05, 0.12]
+};
+
+/// What the pendulum did.
+struct PendulumReport {
+  bool released = false;
+  std::optional<double> hit_time;  ///< first contact with the robot [s]
+  double momentum_at_hit = 0;      ///< bob momentum at first contact [N s]
+  double impulse_on_robot = 0;     ///< |integral of the contact force| over the hit [N s]
+};
+
+/// Options of the simulation. docs/simulation.md has the table.
+struct SimulationOptions {
+  ModelOptions model;
+  int delay_frames = 0;  ///< sensor delay [control periods], [0, 32]
+  std::uint64_t seed = 1;
+  double joint_noise = 0.0;                 ///< encoder noise std [rad], [0, 0.1]
+  double body_angle_noise = 0.0;            ///< [rad], [0, 0.1]
+  double gyro_noise = 0.0;                  ///< [rad/s], [0, 1]
+  double accelerometer_noise = 0.0;         ///< [m/s^2], [0, 5]
+  double fsr_noise = 0.0;                   ///< [N], [0, 5]
+  bool limit_speed = true;                  ///< servo targets move at most max_speed (leg joints)
+  double fall_tilt = std::numbers::pi / 4;  ///< [rad], (0, pi/2]
+  std::vector<Push> pushes;                 ///< at most 64
+  std::optional<PendulumRelease> pendulum_release;  ///< needs model.pendulum
+};
+
+/// Names the option ("mujoco.delay_frames", ...), its value and range, or nullopt.
+std::optional<Error> validate(const SimulationOptions& options);
+
+enum class FallReason : std::uint8_t { kNone, kTilt, kBodyContact };
+
+class NaoSimulation {
+ public:
+  /// Checks the description (with NaoKinematics::create), the options, and builds the model.
+  /// reset() with the zero pose has been done.
+  static Expected<NaoSimulation> create(const RobotDescription& description,
+                                        const SimulationOptions& options);
+
+  NaoSimulation(NaoSimulation&&) noexcept;
+  NaoSimulation& operator=(NaoSimulation&&) noexcept;
+  ~NaoSimulation();
+
+  /// Time 0; the robot at `joint_angles` (RHipYawPitch := LHipYawPitch; clamped to the ranges),
+  /// at rest, standing with the lower sole on the floor, the soles' orientation flat if they
+  /// are parallel (the upper sole's average orientation otherwise), the soles' midpoint above
+  /// the world origin, the soles' yaw 0. Servo targets = joint_angles. Noise restarts from seed.
+  void reset(const JointAngles& joint_angles);
+
+  /// One control period with the command (RHipYawPitch ignored: LHipYawPitch drives both;
+  /// hands ignored; clamped to the joint ranges).
+  void step(const JointAngles& command);
+
+  /// The sensors, delay_frames periods old (the oldest frame until that many exist).
+  [[nodiscard]] const SensorFrame& sensors() const noexcept;
+
+  // --- Ground truth (world frame) -------------------------------------------------------------
+  [[nodiscard]] double time() const noexcept;
+  [[nodiscard]] Eigen::Vector3d comWorld() const noexcept;          ///< whole robot [m]
+  [[nodiscard]] Eigen::Vector3d comVelocityWorld() const noexcept;  ///< [m/s]
+  [[nodiscard]] Eigen::Isometry3d torsoWorld() const noexcept;
+  [[nodiscard]] Eigen::Isometry3d soleWorld(Side side) const noexcept;
+  /// Exact joint angles by Joint (hands: last command) [rad].
+  [[nodiscard]] JointAngles jointAngles() const noexcept;
+  /// Contact CoP of both soles on the ground (world, z = the contacts' mean) [m]; nullopt
+  /// without load.
+  [[nodiscard]] std::optional<Eigen::Vector3d> copWorld() const noexcept;
+  /// Normal force on each sole [N], by Side.
+  [[nodiscard]] std::array<double, kSideCount> soleForce() const noexcept;
+  /// Names of the robot's bodies touching the floor or the beam now.
+  [[nodiscard]] std::vector<std::string> bodiesOnGround() const;
+
+  // --- Falls -------------------------------------------------------------------------------------
+  [[nodiscard]] bool fallen() const noexcept { return fall_time_.has_value(); }
+  [[nodiscard]] std::optional<double> fallTime() const noexcept { return fall_time_; }
+  [[nodiscard]] FallReason fallReason() const noexcept { return fall_reason_; }
+  /// The body whose contact was the fall (empty for a tilt).
+  [[nodiscard]] const std::string& fallBody() const noexcept { return fall_body_; }
+  /// Tilt of the torso's z axis from the vertical [rad].
+  [[nodiscard]] double torsoTilt() const noexcept;
+
+  // --- Disturbances ------------------------------------------------------------------------------
+  /// Adds a force pulse (checked like SimulationOptions::pushes; its start may be in the past
+  /// only by less than one period: it then starts at the next physics step).
+  std::optional<Error> addPush(const Push& push);
+  [[nodiscard]] const std::vector<Push>& pushes() const noexcept { return pushes_; }
+  /// Impulse actually applied so far by the pushes (sum of F dt) [N s].
+  [[nodiscard]] const Eigen::Vector3d& appliedImpulseWorld() const noexcept {
+    return applied_impulse_;
+  }
+  [[nodiscard]] const PendulumReport& pendulum() const noexcept { return pendulum_report_; }
+
+  // --- The MuJoCo model (for rendering and tests) ----------------------------------------------
+  [[nodiscard]] const mjModel_* model() const noexcept { return model_.get(); }
+  [[nodiscard]] const mjData_* data() const noexcept { return data_.get(); }
+  [[nodiscard]] const SimulationOptions& options() const noexcept { return options_; }
+  [[nodiscard]] const NaoKinematics& kinematics() const noexcept { return kinematics_; }
+  [[nodiscard]] int substeps() const noexcept { return substeps_; }
+
+ private:
+  NaoSimulation(NaoKinematics kinematics, const SimulationOptions& options);
+  std::optional<Error> build();
+  void physicsStep();
+  void updatePendulum(double t);
+  void release();
+  void checkFall();
+  SensorFrame measure();
+  void record(const SensorFrame& frame);
+  [[nodiscard]] bool isRobotGeom(int geom) const noexcept;
+  [[nodiscard]] bool isGround(int geom) const noexcept;
+  void soleLoad(Side side, double& force, Eigen::Vector2d& cop_sole) const noexcept;
+
+  enum class PendulumState : std::uint8_t { kIdle, kHeld, kSwinging, kCaught };
+
+  NaoKinematics kinematics_;
+  SimulationOptions options_;
+  ModelPtr model_;
+  DataPtr data_;
+  int substeps_ = 10;
+
+  // Ids into the model.
+  int torso_body_ = -1;
+  std::array<int, kJointCount> qpos_adr_{};  ///< by Joint, -1 for the hands
+  std::array<int, kJointCount> dof_adr_{};
+  std::array<int, kJointCount> actuator_{};     ///< by Joint, -1 without actuator
+  std::array<double, kJointCount> max_step_{};  ///< max target change per physics step [rad]
+  std::array<int, kSideCount> sole_geom_{};
+  std::array<int, kSideCount> sole_site_{};
+  int imu_site_ = -1;
+  int accelerometer_adr_ = -1, gyro_adr_ = -1, orientation_adr_ = -1, com_velocity_adr_ = -1;
+  int floor_geom_ = -1, beam_geom_ = -1, bob_geom_ = -1;
+  int pendulum_qpos_ = -1, pendulum_dof_ = -1, pendulum_mocap_ = -1;
+  std::int64_t step_count_ = 0;  ///< physics steps since reset()
+
+  JointAngles command_{};
+  JointAngles target_{};
+  std::vector<Push> pushes_;
+  Eigen::Vector3d applied_impulse_ = Eigen::Vector3d::Zero();
+
+  PendulumState pendulum_state_ = PendulumState::kIdle;
+  double pendulum_hold_angle_ = 0;
+  double pendulum_last_contact_ = 0;   ///< [s]
+  double pendulum_release_angle_ = 0;  ///< [rad]
+  Eigen::Vector3d pendulum_impulse_ = Eigen::Vector3d::Zero();
+  PendulumReport pendulum_report_;
+
+  std::optional<double> fall_time_;
+  FallReason fall_reason_ = FallReason::kNone;
+  std::string fall_body_;
+
+  std::mt19937_64 rng_;
+  std::vector<SensorFrame> history_;  ///< ring of delay_frames + 1
+  int history_next_ = 0;
+  int history_count_ = 0;
+};
+
+}  // namespace rstep::mujoco

@@ -1,0 +1,12 @@
+# The simulated Nao in MuJoCo (rstep_mujoco): model checks against the kinematics, the
+# simulation loop, sensors, disturbances, falls, video.
+if(NOT TARGET rstep_mujoco OR NOT TARGET rstep::config)
+  return()
+endif()
+
+rstep_test(test_mujoco
+  test_mujoco_model.cpp
+  test_mujoco_simulation.cpp
+)
+target_link_libraries(test_mujoco PRIVATE rstep::mujoco rstep::config mujoco::mujoco)
+target_compile_definitions(test_mujoco PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
