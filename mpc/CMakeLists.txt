@@ -2,8 +2,17 @@
 # active-set QP solver (docs/mpc.md). Depends on the core (Eigen) only.
 add_library(rstep_mpc
   src/qp_solver.cpp
+  src/herdt_mpc.cpp
 )
 add_library(rstep::mpc ALIAS rstep_mpc)
 target_include_directories(rstep_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rstep_mpc PUBLIC rstep::core)
 target_compile_options(rstep_mpc PRIVATE ${RSTEP_WARNINGS})
+
+# rstep_mpc_walk: the MPC walking on the LIPM plant, and the timing experiment (paper VI-B).
+add_library(rstep_mpc_walk
+  src/mpc_walk.cpp
+)
+add_library(rstep::mpc_walk ALIAS rstep_mpc_walk)
+target_link_libraries(rstep_mpc_walk PUBLIC rstep::mpc rstep::sim)
+target_compile_options(rstep_mpc_walk PRIVATE ${RSTEP_WARNINGS})

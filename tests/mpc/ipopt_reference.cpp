@@ -45,8 +45,7 @@ Bool evalJacG(Index n, Number* /*x*/, Bool /*new_x*/, Index m, Index /*nele*/, I
         irow[k] = i;
         jcol[k] = j;
       } else {
-        values[k] = i < p.equalities() ? p.eqMatrix()(i, j)
-                                       : p.ineqMatrix()(i - p.equalities(), j);
+        values[k] = i < p.equalities() ? p.eqMatrix()(i, j) : p.ineqMatrix()(i - p.equalities(), j);
       }
     }
   }
@@ -83,9 +82,9 @@ IpoptResult solveWithIpopt(const QpProblem& p) {
     gl[i] = -2e19;
     gu[i] = p.ineqVector()(i - me);
   }
-  IpoptProblem problem = CreateIpoptProblem(n, xl.data(), xu.data(), m, gl.data(), gu.data(),
-                                            n * m, n * (n + 1) / 2, 0, evalF, evalG, evalGradF,
-                                            evalJacG, evalH);
+  IpoptProblem problem =
+      CreateIpoptProblem(n, xl.data(), xu.data(), m, gl.data(), gu.data(), n * m, n * (n + 1) / 2,
+                         0, evalF, evalG, evalGradF, evalJacG, evalH);
   AddIpoptIntOption(problem, const_cast<char*>("print_level"), 0);
   AddIpoptStrOption(problem, const_cast<char*>("sb"), const_cast<char*>("yes"));
   AddIpoptNumOption(problem, const_cast<char*>("tol"), 1e-12);
@@ -100,9 +99,9 @@ IpoptResult solveWithIpopt(const QpProblem& p) {
   result.x = Eigen::VectorXd::Zero(n);
   std::vector<Number> g(m), mult(m, 0.0), mxl(n, 0.0), mxu(n, 0.0);
   Data data{&p};
-  const ApplicationReturnStatus status = IpoptSolve(problem, result.x.data(), g.data(),
-                                                    &result.objective, mult.data(), mxl.data(),
-                                                    mxu.data(), &data);
+  const ApplicationReturnStatus status =
+      IpoptSolve(problem, result.x.data(), g.data(), &result.objective, mult.data(), mxl.data(),
+                 mxu.data(), &data);
   FreeIpoptProblem(problem);
   result.status = static_cast<int>(status);
   result.solved = status == Solve_Succeeded || status == Solved_To_Acceptable_Level;

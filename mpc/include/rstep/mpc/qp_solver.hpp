@@ -80,12 +80,12 @@ class QpProblem {
 };
 
 enum class QpStatus : std::uint8_t {
-  kOptimal,             ///< KKT conditions hold (to the tolerances)
-  kInfeasible,          ///< the constraints admit no point (proved by the dual method)
-  kIterationLimit,      ///< max_iterations reached: x() is NOT a solution
-  kNotConvex,           ///< H is not positive definite (Cholesky failed)
-  kDependentEqualities, ///< the equality rows are linearly dependent
-  kTooLarge,            ///< the problem exceeds the reserved capacity (nothing was solved)
+  kOptimal,              ///< KKT conditions hold (to the tolerances)
+  kInfeasible,           ///< the constraints admit no point (proved by the dual method)
+  kIterationLimit,       ///< max_iterations reached: x() is NOT a solution
+  kNotConvex,            ///< H is not positive definite (Cholesky failed)
+  kDependentEqualities,  ///< the equality rows are linearly dependent
+  kTooLarge,             ///< the problem exceeds the reserved capacity (nothing was solved)
   /// A constraint to add was numerically dependent on the active ones (|R| update below
   /// round-off): x() is NOT a solution.
   kDegenerate,
@@ -103,10 +103,10 @@ struct QpSettings {
 /// What one solve did.
 struct QpInfo {
   QpStatus status = QpStatus::kOptimal;
-  int iterations = 0;        ///< additions and drops after the warm-start pass
-  int warm_start_kept = 0;   ///< guessed constraints that survived into the start
-  int active = 0;            ///< active inequalities at the end
-  double objective = 0;      ///< 1/2 x'Hx + g'x at x()
+  int iterations = 0;       ///< additions and drops after the warm-start pass
+  int warm_start_kept = 0;  ///< guessed constraints that survived into the start
+  int active = 0;           ///< active inequalities at the end
+  double objective = 0;     ///< 1/2 x'Hx + g'x at x()
 };
 
 class QpSolver {
@@ -154,9 +154,9 @@ class QpSolver {
   Eigen::MatrixXd j_;
   Eigen::MatrixXd r_;
   Eigen::VectorXd x_, x0_, z_, d_, rr_, u_, np_, s_, lambda_, mu_, row_norm_;
-  Eigen::VectorXi active_;      // A: constraint ids; equality k as -(k+1), inequality i as i
-  Eigen::VectorXi in_active_;   // per inequality: 1 if in A
-  Eigen::VectorXi guess_ok_;    // per inequality, during the warm start
+  Eigen::VectorXi active_;     // A: constraint ids; equality k as -(k+1), inequality i as i
+  Eigen::VectorXi in_active_;  // per inequality: 1 if in A
+  Eigen::VectorXi guess_ok_;   // per inequality, during the warm start
   std::vector<int> active_out_;
   int active_count_ = 0;
 };

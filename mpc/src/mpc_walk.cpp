@@ -1,0 +1,166 @@
+#include "rstep/mpc/mpc_walk.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace rstep::mpc {
+
+namespace {
+
+int periods(double duration, double dt) { return static_cast<int>(std::llround(duration / dt)); }
+
+double outside(const Rectangle& r, const Eigen::Vector2d& p) {
+  const double dx = std::max({r.x_min - p.x(), p.x() - r.x_max, 0.0});
+  const double dy = std::max({r.y_min - p.y(), p.y() - r.y_max, 0.0});
+  return std::hypot(dx, dy);
+}
+
+}  // namespace
+
+std::optional<Error> validate(const MpcWalkOptions& o) {
+  MpcParameters mpc = o.mpc;
+  mpc.g = o.plant.g;
+  mpc.com_height = o.plant.zc;
+  if (auto e = validate(mpc)) return e;
+  if (auto e = sim::validate(o.plant)) return e;
+  const double dt = o.plant.dt;
+  const int k = periods(o.solve_period, dt);
+  if (!std::isfinite(o.solve_period) || k < 1 || std::abs(k * dt - o.solve_period) > 1e-9 ||
+      o.solve_period > mpc.sampling_period + 1e-12) {
+    return Error{"walk.solve_period", formatValue(o.solve_period),
+                 "must be a multiple of the plant's dt = " + formatValue(dt) +
+                     " and <= mpc.sampling_period = " + formatValue(mpc.sampling_period) + " (s)"};
+  }
+  if (!std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600) {
+    return Error{"walk.duration", formatValue(o.duration), "must be in (0, 3600] (s)"};
+  }
+  if (!o.velocity_world.allFinite()) {
+    return Error{"walk.velocity", formatValue(o.velocity_world.norm()), "must be finite (m/s)"};
+  }
+  return std::nullopt;
+}
+
+Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
+  if (auto e = validate(o)) return *e;
+  MpcParameters parameters = o.mpc;
+  parameters.g = o.plant.g;
+  parameters.com_height = o.plant.zc;
+  auto created = HerdtMpc::create(parameters);
+  if (!created) return created.error();
+  HerdtMpc mpc = std::move(created).value();
+  sim::LipmPlantParameters plant_parameters = o.plant;
+  plant_parameters.seed = o.seed;
+  auto plant_created = sim::LipmPlant::create(plant_parameters, o.pushes);
+  if (!plant_created) return plant_created.error();
+  sim::LipmPlant plant = std::move(plant_created).value();
+
+  const double dt = o.plant.dt;
+  const double h_over_g = parameters.com_height / parameters.g;
+  const int solve_every = periods(o.solve_period, dt);
+  const int frames = periods(o.duration, dt);
+  MpcWalkResult result;
+  result.frames.reserve(static_cast<std::size_t>(frames));
+  plant.reset(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  mpc.reset();
+  Eigen::Vector3d sx = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sy = Eigen::Vector3d::Zero();
+  Eigen::Vector2d zmp = Eigen::Vector2d::Zero();
+  int landed_phase = 1;  // phase 1's support (the left foot) stands from the start
+  double solve_time_sum = 0;
+
+  for (int k = 0; k < frames && !plant.fell(); ++k) {
+    const double t = k * dt;
+    MpcWalkFrame f;
+    f.time = t;
+    if (k % solve_every == 0) {
+      // The state from the plant; c'' from the last commanded ZMP (LIPM: c'' = g/h (c - z)).
+      const Eigen::Vector2d c = plant.com();
+      const Eigen::Vector2d v = plant.comVelocity();
+      sx << c.x(), v.x(), (c.x() - zmp.x()) / h_over_g;
+      sy << c.y(), v.y(), (c.y() - zmp.y()) / h_over_g;
+      const auto start = std::chrono::steady_clock::now();
+      const MpcSolveInfo info = mpc.solve(t, sx, sy, o.velocity_world, o.warm_start);
+      f.solve_time_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      f.solved = true;
+      f.stance_changed = info.stance_changed;
+      f.status = info.qp.status;
+      f.iterations = info.qp.iterations;
+      f.variables = info.variables;
+      f.constraints = info.equalities + info.inequalities;
+      ++result.summary.solves;
+      if (info.qp.status != QpStatus::kOptimal) ++result.summary.failed_solves;
+      solve_time_sum += f.solve_time_s;
+      result.summary.max_solve_time_s = std::max(result.summary.max_solve_time_s, f.solve_time_s);
+      if (o.on_progress) o.on_progress(t, result.summary.solves, o.duration);
+    }
+    // Footsteps that landed (the timeline is the MPC's).
+    const int phase = mpc.phaseAt(t);
+    while (landed_phase < phase) {
+      ++landed_phase;
+      result.footsteps.push_back(
+          {landed_phase * parameters.step_period, landed_phase, mpc.plannedFoot(landed_phase)});
+    }
+    const SupportRegion region = mpc.supportAt(t);
+    std::array<Eigen::Vector2d, 8> corners;
+    int count = 0;
+    for (const Rectangle* r : {&region.current, &region.previous}) {
+      corners[count++] = {r->x_min, r->y_min};
+      corners[count++] = {r->x_max, r->y_min};
+      corners[count++] = {r->x_max, r->y_max};
+      corners[count++] = {r->x_min, r->y_max};
+    }
+    std::array<Eigen::Vector2d, 8> hull;
+    const int vertices = sim::convexHull(corners, hull);
+    plant.setSupportPolygon(std::span<const Eigen::Vector2d>(hull.data(), vertices));
+    // Integrate the plan over the period (Herdt eq. 2) and command its ZMP (eq. 3).
+    const Eigen::Vector2d jerk = mpc.jerkAt(t);
+    const Eigen::Vector2d z0(sx(0) - h_over_g * sx(2), sy(0) - h_over_g * sy(2));
+    sx = integrateJerk(sx, jerk.x(), dt);
+    sy = integrateJerk(sy, jerk.y(), dt);
+    const Eigen::Vector2d z1(sx(0) - h_over_g * sx(2), sy(0) - h_over_g * sy(2));
+    result.summary.max_zmp_violation =
+        std::max(result.summary.max_zmp_violation,
+                 std::min(outside(region.current, z0), outside(region.previous, z0)));
+    f.com_world = plant.com();
+    f.com_velocity_world = plant.comVelocity();
+    f.zmp_world = z0;
+    f.support_world = mpc.plannedFoot(phase);
+    f.next_foot_world = mpc.plannedFoot(phase + 1);
+    plant.advance(z0, z1);
+    zmp = z1;
+    if (k % solve_every != solve_every - 1) {
+      // Between solves the plan runs open loop on the plant's state, which a push changes:
+      // take the plant's position and velocity, keep the plan's acceleration.
+      const Eigen::Vector2d c = plant.com();
+      const Eigen::Vector2d v = plant.comVelocity();
+      sx(0) = c.x();
+      sx(1) = v.x();
+      sy(0) = c.y();
+      sy(1) = v.y();
+      sx(2) = (c.x() - zmp.x()) / h_over_g;
+      sy(2) = (c.y() - zmp.y()) / h_over_g;
+    }
+    result.frames.push_back(f);
+  }
+  MpcWalkSummary& s = result.summary;
+  s.fell = plant.fell();
+  s.fall_time = plant.fallTime();
+  s.steps = static_cast<int>(result.footsteps.size());
+  if (s.solves > 0) s.mean_solve_time_s = solve_time_sum / s.solves;
+  // Mean velocity over the last two steps (or the whole walk if shorter).
+  if (!result.frames.empty()) {
+    const MpcWalkFrame& last = result.frames.back();
+    const double window = std::min(last.time, 2 * parameters.step_period);
+    const auto back = static_cast<std::size_t>(std::llround(window / dt));
+    if (back > 0 && back < result.frames.size()) {
+      const MpcWalkFrame& first = result.frames[result.frames.size() - 1 - back];
+      s.mean_velocity_world = (last.com_world - first.com_world) / (last.time - first.time);
+    }
+  }
+  return result;
+}
+
+}  // namespace rstep::mpc
