@@ -30,6 +30,7 @@ struct Command {
 Command addGainsCommand(CLI::App& parent);
 Command addLipmExampleCommand(CLI::App& parent);
 Command addDemoCommand(CLI::App& parent);
+Command addWalkCommand(CLI::App& parent);
 
 /// Prints "rstep <command>: <message>" on one line to stderr and returns `code`.
 int fail(const CLI::App& command, const std::string& message, int code);
@@ -48,6 +49,9 @@ Expected<experiments::LipmExampleResult> runLipmExampleWith(const std::string& z
 /// The files writeLipmExampleOutputs wrote, for a terminal: "lipm_example.csv, summary.json,
 /// fig2.png, fig6.png".
 std::string describeOutputs(const experiments::LipmOutputs& outputs);
+
+/// The robot description shipped with rstep: ./data/robots/nao_v5.yaml, else the source tree's.
+std::filesystem::path defaultRobotFile();
 
 /// gnuplot on PATH, or nothing after printing the warning that plots are skipped.
 std::optional<std::filesystem::path> findGnuplotOrWarn();

@@ -32,7 +32,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(0, 1);
   app.footer("Every flag, output and exit code: docs/commands.md");
   const std::vector<Command> commands{addGainsCommand(app), addLipmExampleCommand(app),
-                                      addDemoCommand(app)};
+                                      addDemoCommand(app), addWalkCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -17,6 +17,7 @@ add_library(rstep_core
   src/walking_parameters.cpp
   src/pattern_generator.cpp
   src/zmp_generator.cpp
+  src/walking_engine.cpp
 )
 add_library(rstep::core ALIAS rstep_core)
 target_include_directories(rstep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

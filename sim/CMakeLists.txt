@@ -2,6 +2,7 @@
 # docs/plant.md). Depends on the core only.
 add_library(rstep_sim
   src/lipm_plant.cpp
+  src/lipm_robot.cpp
 )
 add_library(rstep::sim ALIAS rstep_sim)
 target_include_directories(rstep_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -357,6 +357,7 @@ ModificationResult PatternGenerator::applyModification(std::int64_t step_id, int
     (axis == 0 ? e.support_world.x : e.support_world.y) += m;
     if (j > i) (axis == 0 ? e.other_world.x : e.other_world.y) += m;
   }
+  at(i).modification_world(axis) += m;
   result.applied = true;
   result.amount = m;
   result.veto = veto;

@@ -57,7 +57,9 @@ Eigen::Vector2d ZmpGenerator::sample(const PatternGenerator& plan, int index,
     // Double support: from the previous entry's end point to this entry's start point.
     const Eigen::Vector2d to = startPoint(e);
     if (index == 0) return to;  // no predecessor kept (only before the first frame)
-    const Eigen::Vector2d from = endPoint(plan.step(index - 1));
+    // The entry's own modifications shifted the buffered samples from begin_frame on by the
+    // whole amount (Theorem 1), so the segment starts shifted too (Footstep::modification_world).
+    const Eigen::Vector2d from = endPoint(plan.step(index - 1)) + e.modification_world;
     const double t = static_cast<double>(frame - e.begin_frame) /
                      static_cast<double>(e.ss_begin_frame - e.begin_frame);
     return from + std::clamp(t, 0.0, 1.0) * (to - from);

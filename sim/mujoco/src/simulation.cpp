@@ -279,6 +279,7 @@ void NaoSimulation::reset(const JointAngles& joint_angles) {
   pendulum_state_ = options_.pendulum_release ? PendulumState::kHeld : PendulumState::kIdle;
   pendulum_hold_angle_ = 0;
   pendulum_last_contact_ = 0;
+  pendulum_speed_before_ = 0;
   pendulum_release_angle_ = 0;
   pendulum_impulse_.setZero();
   if (pendulum_qpos_ >= 0) {
@@ -387,8 +388,11 @@ void NaoSimulation::updatePendulum(double t) {
       }
       if (contact && !pendulum_report_.hit_time) {
         pendulum_report_.hit_time = t;
-        pendulum_report_.momentum_at_hit = p.mass * p.length * std::abs(d->qvel[pendulum_dof_]);
+        // The speed before the physics step whose collision pass found the contact (that
+        // step's contact force has already slowed the bob down).
+        pendulum_report_.momentum_at_hit = p.mass * p.length * pendulum_speed_before_;
       }
+      pendulum_speed_before_ = std::abs(d->qvel[pendulum_dof_]);
       if (contact) {
         pendulum_impulse_ += force_on_robot * m->opt.timestep;
         pendulum_last_contact_ = t;

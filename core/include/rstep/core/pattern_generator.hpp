@@ -61,6 +61,11 @@ struct Footstep {
   std::int64_t begin_frame = 0;     ///< touch-down of `side` (PlannedStep::begin_frame)
   std::int64_t ss_begin_frame = 0;  ///< single support begins (kStand: ZMP between the feet)
   std::int64_t end_frame = 0;       ///< the next entry's begin_frame
+  /// Sum of the modifications of this entry itself (applyModification on its id), world frame
+  /// [m]. The preview buffer is shifted by the whole amount from begin_frame on (Theorem 1's
+  /// premise), so the ZMP generator starts this entry's double support from the previous
+  /// entry's end point plus this shift: regenerated samples then equal the buffered ones.
+  Eigen::Vector2d modification_world = Eigen::Vector2d::Zero();
 
   [[nodiscard]] const Pose2& left() const noexcept {
     return side == Side::kLeft ? support_world : other_world;

@@ -23,6 +23,9 @@ struct PreviewParameters {
   double r = 1e-10;   ///< weight on the input (ZMP rate), > 0
   Eigen::Matrix3d ql = Eigen::Matrix3d::Identity();  ///< observer state weight, symmetric PSD
   Eigen::Matrix2d ro = Eigen::Matrix2d::Identity();  ///< observer measurement weight, SPD
+  /// The model's discretisation: the paper's Euler step (4) (default, reproduces the published
+  /// example) or the exact one (the walking engine's default: no model error on a real LIPM).
+  LipmDiscretization discretization = LipmDiscretization::kEuler;
 };
 
 /// Refuses non-finite, out-of-range or non-(semi)definite parameters: the first problem found,

@@ -67,7 +67,9 @@ struct WalkingParameters {
   double zmp_x_travel_max = 0.16;
   /// Inward offset of the ZMP from the ankle at the start and end of single support [m]
   /// (the cubic Bezier's end points in y).
-  double zmp_y_transfer = 0.02;
+  /// 0.015 keeps it inside the hull of the FSRs (the inner rear FSR is 0.019 inward), so the
+  /// measured ZMP can follow it (a CoP outside that hull reads as on its edge).
+  double zmp_y_transfer = 0.015;
   /// Inward offset of the Bezier's two inner control points [m] (the ZMP at mid single
   /// support is at 0.25 transfer + 0.75 peak).
   double zmp_y_peak = 0.0;

@@ -23,7 +23,10 @@ namespace rstep {
 ///   x_c = zmp_x_offset, moved so that the whole travel stays inside the sole minus margin.
 /// - double support, t = (k - begin) / (ss_begin - begin): a straight line from the previous
 ///   entry's end point (on the foot that is about to lift) to this entry's start point (on the
-///   foot that landed): inside the convex hull of the two soles.
+///   foot that landed): inside the convex hull of the two soles. After a modification of the
+///   entry (Footstep::modification_world = s) the line starts at the previous end point + s,
+///   the sample the preview buffer holds after Theorem 1's whole shift; with |s| <= mmax that
+///   point stays on the old sole (see docs/walking.md).
 /// - standing: the midpoint of the ankles (a stop first moves there in double support; a
 ///   start leaves it in double support).
 ///

@@ -205,6 +205,7 @@ class NaoSimulation {
   double pendulum_hold_angle_ = 0;
   double pendulum_last_contact_ = 0;   ///< [s]
   double pendulum_release_angle_ = 0;  ///< [rad]
+  double pendulum_speed_before_ = 0;   ///< hinge speed before the last physics step [rad/s]
   Eigen::Vector3d pendulum_impulse_ = Eigen::Vector3d::Zero();
   PendulumReport pendulum_report_;
 

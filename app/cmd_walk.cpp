@@ -1,0 +1,180 @@
+// rstep walk: the walking engine in closed loop with a plant (the 3D-LIPM robot), from a speed
+// request, with pushes; log.csv, plots and summary.json (docs/commands.md).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "rstep/config/robot_loader.hpp"
+#include "rstep/experiments/walk.hpp"
+
+namespace rstep::app {
+
+namespace ex = rstep::experiments;
+namespace fs = std::filesystem;
+
+fs::path defaultRobotFile() {
+  const fs::path relative = "data/robots/nao_v5.yaml";
+  if (fs::exists(relative)) return relative;
+  return fs::path(RSTEP_SOURCE_DIR) / relative;
+}
+
+namespace {
+
+/// Comma-separated numbers, exactly `count` of them (or between min and max).
+Expected<std::vector<double>> parseNumbers(const std::string& text, const std::string& what,
+                                           std::size_t min_count, std::size_t max_count) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      return Error{what, "'" + text + "'", "must be comma-separated numbers"};
+    }
+  }
+  if (values.size() < min_count || values.size() > max_count) {
+    return Error{what, "'" + text + "'",
+                 "must have " + std::to_string(min_count) +
+                     (min_count == max_count ? "" : ".." + std::to_string(max_count)) +
+                     " comma-separated numbers"};
+  }
+  return values;
+}
+
+}  // namespace
+
+Expected<sim::Push> parsePush(const std::string& text, double default_duration) {
+  // T:FX,FY[:DUR]: a force (FX, FY) [N] on the body over DUR [s] from time T [s].
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ':')) parts.push_back(part);
+  if (parts.size() < 2 || parts.size() > 3) {
+    return Error{"--push", "'" + text + "'", "must be T:FX,FY or T:FX,FY:DUR (s, N, N, s)"};
+  }
+  auto time = parseNumbers(parts[0], "--push time", 1, 1);
+  if (!time) return time.error();
+  auto force = parseNumbers(parts[1], "--push force", 2, 2);
+  if (!force) return force.error();
+  double duration = default_duration;
+  if (parts.size() == 3) {
+    auto d = parseNumbers(parts[2], "--push duration", 1, 1);
+    if (!d) return d.error();
+    duration = (*d)[0];
+  }
+  sim::Push push;
+  push.kind = sim::PushKind::kForce;
+  push.time = (*time)[0];
+  push.value = {(*force)[0], (*force)[1]};
+  push.duration = duration;
+  if (auto e = sim::validate(push, 0)) return *e;
+  return push;
+}
+
+Command addWalkCommand(CLI::App& parent) {
+  CLI::App* app = parent.add_subcommand(
+      "walk", "Walk in closed loop on a plant (the 3D-LIPM robot) from a speed request, with "
+              "pushes; writes log.csv, plots and summary.json");
+  struct Options {
+    std::string plant = "lipm";
+    std::string speed = "0.1,0,0";
+    double duration = 10.0;
+    double stop = -1.0;
+    std::vector<std::string> pushes;
+    double push_duration = 0.1;
+    bool no_reactive = false;
+    bool no_observer = false;
+    std::uint64_t seed = 1;
+    int delay = 0;
+    double com_noise = 0;
+    double zmp_noise = 0;
+    std::string robot;
+    std::string out = "out/walk";
+  };
+  auto o = std::make_shared<Options>();
+  app->add_option("--plant", o->plant, "the plant: lipm")->capture_default_str();
+  app->add_option("--speed", o->speed, "request vx,vy,vtheta (m/s, m/s, rad/s), robot frame")
+      ->capture_default_str()
+      ->type_name("VX,VY,VT");
+  app->add_option("--duration", o->duration, "simulated time (s)")->capture_default_str();
+  app->add_option("--stop", o->stop, "time of the stop request (s); default: walk to the end")
+      ->type_name("S");
+  app->add_option("--push", o->pushes,
+                  "a force FX,FY (N, world frame) on the body from time T (s) for DUR (s, "
+                  "default --push-duration); repeatable")
+      ->type_name("T:FX,FY[:DUR]");
+  app->add_option("--push-duration", o->push_duration, "default push duration (s)")
+      ->capture_default_str();
+  app->add_flag("--no-reactive", o->no_reactive, "switch reactive stepping (Algorithm 1) off");
+  app->add_flag("--no-observer", o->no_observer, "run the observer open loop (no sensor feedback)");
+  app->add_option("--seed", o->seed, "seed of the sensor noise")->capture_default_str();
+  app->add_option("--delay", o->delay, "sensor delay (frames), compensated by the engine")
+      ->capture_default_str();
+  app->add_option("--com-noise", o->com_noise, "CoM measurement noise, std (m)")
+      ->capture_default_str();
+  app->add_option("--zmp-noise", o->zmp_noise, "ZMP measurement noise, std (m)")
+      ->capture_default_str();
+  app->add_option("--robot", o->robot, "robot description (default data/robots/nao_v5.yaml)")
+      ->type_name("FILE");
+  app->add_option("--out", o->out, "output directory (created)")
+      ->capture_default_str()
+      ->type_name("DIR");
+  return {app, [app, o]() -> int {
+            if (o->plant != "lipm") {
+              return fail(*app,
+                          "--plant = '" + o->plant + "': must be lipm (the MuJoCo plant is " +
+                              "not available in this build)",
+                          kExitUsage);
+            }
+            ex::WalkOptions options;
+            auto speed = parseNumbers(o->speed, "--speed", 3, 3);
+            if (!speed) return fail(*app, speed.error(), kExitUsage);
+            options.speed = {(*speed)[0], (*speed)[1], (*speed)[2]};
+            options.duration = o->duration;
+            options.stop_time = o->stop;
+            for (const std::string& text : o->pushes) {
+              auto push = parsePush(text, o->push_duration);
+              if (!push) return fail(*app, push.error(), kExitUsage);
+              options.pushes.push_back(*push);
+            }
+            options.reactive = !o->no_reactive;
+            options.observer = !o->no_observer;
+            options.seed = o->seed;
+            options.delay_frames = o->delay;
+            options.com_noise_std.setConstant(o->com_noise);
+            options.zmp_noise_std.setConstant(o->zmp_noise);
+            if (auto e = ex::validate(options)) return fail(*app, *e, kExitUsage);
+            const fs::path robot_file = o->robot.empty() ? defaultRobotFile() : fs::path(o->robot);
+            auto robot = config::loadRobotDescription(robot_file);
+            if (!robot) return fail(*app, robot.error(), kExitUsage);
+
+            EngineParameters ep; if (const char* ro = std::getenv("RSTEP_RO")) ep.preview.ro(1, 1) = std::atof(ro); if (const char* t = std::getenv("RSTEP_TR")) ep.walking.zmp_y_transfer = std::atof(t);
+            auto result = ex::runLipmWalk(*robot, ep, options);
+            if (!result) return fail(*app, result.error(), kExitUsage);
+            auto outputs = ex::writeWalkOutputs(*result, o->out, findGnuplotOrWarn());
+            if (!outputs) return fail(*app, outputs.error(), kExitFailure);
+            const ex::WalkSummary& s = result->summary;
+            std::printf(
+                "walk (lipm): %.2f s, %d steps, %lld modified, %s, max |ZMP error| %.4f m, "
+                "average speed (%.3f, %.3f, %.3f)\n",
+                s.duration, s.steps, static_cast<long long>(s.modified_steps),
+                s.fell ? ("FELL at " + std::to_string(s.fall_time) + " s (" + s.fall_reason + ")")
+                             .c_str()
+                       : "no fall",
+                s.max_zmp_error, s.average_speed.x(), s.average_speed.y(), s.average_speed.z());
+            std::printf("wrote %s/: log.csv, summary.json, top, x, y plots%s\n", o->out.c_str(),
+                        outputs->plots_rendered ? "" : " (PNG skipped: no gnuplot)");
+            return kExitOk;
+          }};
+}
+
+}  // namespace rstep::app

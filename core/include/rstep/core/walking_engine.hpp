@@ -1,0 +1,216 @@
+// The walking engine (paper section V, Fig. 3): one object, one call per frame, from a speed
+// request and a sensor frame to the angles of every joint of the Nao, with the ZMP preview
+// controller, its observer and reactive stepping (Theorem 1, Algorithm 1) on real footsteps.
+//
+// One frame k (step()), in this order:
+//   1. PatternGenerator::update(k, request): footsteps until k + N + margin.
+//   2. p_ref[k+N] from the ZmpGenerator into the preview buffers (reset() filled 1..N).
+//   3. SensorProcessor: measured CoM (body tilt, paper Fig. 1) and ZMP (FSRs), delay
+//      compensated, checked; the observer's measurement y (8), or open loop without feedback.
+//   4. Algorithm 1's inputs: the future landings with vetoes (reachable box, minimum lateral
+//      distance, no crossing: PatternGenerator; joint limits: inverse kinematics of the landing
+//      pose, below) probed with the previous frame's amount per axis.
+//   5. PreviewController::step: eq. (5) and (8) on both axes, Algorithm 1 on e[k]; the buffers
+//      are shifted by m from T_k on (Theorem 1). The same shift is applied to the plan (the step
+//      and every later one); if the plan clamps it, the buffers are corrected to what the plan
+//      applied, so that buffer and plan stay one reference.
+//   6. Swing leg: a B-spline from lift-off to the landing point; replanned (continuous in
+//      position and velocity) when the landing point moved.
+//   7. Orientation controller (section V-C): swing foot rotated about the support foot by the
+//      measured tilt; after touchdown the landed foot erects with gamma1; CoM lowered by gamma2.
+//   8. Coordinate conversion (section V-D): f_R = ch_R - c + f_W, with ch_R the CoM in the
+//      torso frame by forward kinematics and the mass model, c the target CoM xh[k+1].
+//   9. Inverse kinematics of both legs (support leg first, shared HipYawPitch), arm swing that
+//      counters the legs, head still. Clamped joints are reported.
+//
+// Real time: initialize() allocates everything and computes the gains; step(), reset() and the
+// accessors never allocate, never throw, do no I/O and take bounded time (O(N) per frame).
+// No static state: engines are independent.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "rstep/core/expected.hpp"
+#include "rstep/core/nao_kinematics.hpp"
+#include "rstep/core/orientation_controller.hpp"
+#include "rstep/core/pattern_generator.hpp"
+#include "rstep/core/preview_controller.hpp"
+#include "rstep/core/robot_description.hpp"
+#include "rstep/core/sensor_processing.hpp"
+#include "rstep/core/side.hpp"
+#include "rstep/core/step_modifier.hpp"
+#include "rstep/core/swing_leg.hpp"
+#include "rstep/core/walking_parameters.hpp"
+#include "rstep/core/zmp_generator.hpp"
+
+namespace rstep {
+
+/// Arm motion that counters the legs: each arm's ShoulderPitch follows the forward position of
+/// the opposite foot relative to the torso; the other arm joints hold their rest angles.
+/// Angles of the left arm; the right arm's roll and yaw angles are the negated ones (Nao
+/// convention, robot_description.hpp mirrored()).
+struct ArmParameters {
+  double shoulder_pitch = 1.5708;  ///< rest ShoulderPitch [rad] (arms hanging)
+  double shoulder_roll = 0.15;     ///< rest LShoulderRoll [rad] (away from the body)
+  double elbow_yaw = -1.2;         ///< rest LElbowYaw [rad]
+  double elbow_roll = -0.5;        ///< rest LElbowRoll [rad]
+  double wrist_yaw = 0.0;          ///< rest LWristYaw [rad]
+  /// ShoulderPitch change per metre of the opposite foot's forward position relative to the
+  /// midpoint of the feet, torso frame [rad/m]: pitch = rest - gain * x (arm forward when the
+  /// opposite leg is forward). 0 = arms still.
+  double swing_gain = 4.0;
+};
+
+/// Everything the engine needs beyond the robot description. docs/parameters.md lists each
+/// field with unit, default and range; validate() names the first refused one.
+struct EngineParameters {
+  /// Controller and observer (dt must equal walking's). The engine's default discretisation is
+  /// the exact one: on a physical LIPM the Euler step (4) leaves a steady observer error that
+  /// Algorithm 1 would turn into a drift of every footstep (docs/walking.md).
+  PreviewParameters preview{.discretization = LipmDiscretization::kExact};
+  StepModifierParameters modifier;   ///< Algorithm 1 (modifier.enabled: reactive stepping)
+  WalkingParameters walking;         ///< pattern and ZMP generator; foot outline from the robot
+  SwingParameters swing;             ///< swing foot shape
+  OrientationParameters orientation; ///< gamma1, gamma2
+  SensorParameters sensors;          ///< delay, ranges, fallbacks
+  ArmParameters arms;
+
+  /// Feed the observer with the measured CoM and ZMP (eq. 8). false: open loop, the observer
+  /// only predicts (the paper's "without observer" configuration; also no step modification,
+  /// since e = 0).
+  bool observer_feedback = true;
+  /// Apply the orientation controller (section V-C). false: feet planned as if upright.
+  bool orientation_control = true;
+  /// Veto step modifications whose landing pose the inverse kinematics cannot reach (joint
+  /// limits), checked with the torso above the midpoint of the feet.
+  bool ik_veto = true;
+  /// Forward/inverse kinematics passes per frame for the coordinate conversion (1 = the
+  /// authors' one pass with last frame's CoM; more passes converge ch_R within the frame).
+  int com_iterations = 2;
+  /// Torso pitch in the world frame [rad] (positive: leaning forward).
+  double torso_pitch = 0.0;
+  /// Horizon margin of the pattern generator beyond the preview [frames].
+  int horizon_margin = 10;
+  /// A step counts as modified (EngineSignals::modified_steps) once the sum of what the plan
+  /// applied to it reaches this much on an axis [m]. Algorithm 1 itself has no threshold: it
+  /// also moves steps by the sub-millimetre amounts of ordinary tracking errors.
+  double modified_step_threshold = 0.001;
+};
+
+/// The first refused parameter of any part, named "<part>.<field> = value: allowed range".
+/// Also checks consistency: preview.dt == walking.frame_period == sensors.control_period.
+std::optional<Error> validate(const EngineParameters& parameters);
+
+/// Flags of one engine frame (bit set = it happened).
+enum EngineFlag : std::uint32_t {
+  kEngineOk = 0,
+  kEngineNotInitialized = 1u << 0,  ///< step() before initialize(): the command is all zeros
+  kEngineIkClamped = 1u << 1,       ///< at least one leg joint was clamped to its range
+  kEngineOutOfReach = 1u << 2,      ///< a foot target was beyond the leg's length
+  kEngineNonFinite = 1u << 3,       ///< a non-finite value appeared: last command kept
+  kEngineModificationClamped = 1u << 4,  ///< the plan applied less than Algorithm 1 decided
+  kEngineModificationRefused = 1u << 5,  ///< the plan refused a decided modification
+  kEngineSwingReplanned = 1u << 6,       ///< the swing foot's landing point moved this frame
+};
+
+/// One applied modification, as the plan carried it out.
+struct AppliedModification {
+  Modification decided;    ///< what Algorithm 1 decided (amount m = Ge(t0) e)
+  double applied = 0;      ///< what the plan applied (clamped to the kinematic limits) [m]
+  unsigned veto = 0;       ///< VetoReason bits that clamped or refused it
+};
+
+/// The engine's signals of one frame, for logging and for the caller's own checks (every
+/// number finite). World frame unless named otherwise.
+struct EngineSignals {
+  std::int64_t frame = 0;  ///< k
+  double time = 0;         ///< k dt [s]
+  WalkState state = WalkState::kStanding;
+  Phase phase = Phase::kStanding;  ///< of frame k + 1 (the command's frame)
+  Side support = Side::kLeft;      ///< support foot of frame k + 1
+  Eigen::Vector3d commanded_speed = Eigen::Vector3d::Zero();  ///< after filter and limits
+
+  Eigen::Vector2d zmp_reference = Eigen::Vector2d::Zero();  ///< p_ref[k+1] (buffer), the target of zmp_command [m]
+  Eigen::Vector2d zmp_observed = Eigen::Vector2d::Zero();   ///< p of xh[k] [m]
+  Eigen::Vector2d zmp_command = Eigen::Vector2d::Zero();    ///< p of xh[k+1] [m]
+  Eigen::Vector2d zmp_rate = Eigen::Vector2d::Zero();       ///< u[k] of eq. (5) [m/s]
+  Eigen::Vector2d zmp_measured = Eigen::Vector2d::Zero();   ///< delay-compensated [m]
+  Eigen::Vector2d com_observed = Eigen::Vector2d::Zero();   ///< c of xh[k] [m]
+  Eigen::Vector2d com_velocity_observed = Eigen::Vector2d::Zero();  ///< c' of xh[k] [m/s]
+  Eigen::Vector2d com_measured = Eigen::Vector2d::Zero();   ///< delay-compensated [m]
+  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();     ///< xh[k+1] c, and zc' [m]
+  std::array<Eigen::Vector3d, 2> observer_error{};          ///< e[k] per axis (x, y)
+  bool measurement_used = false;  ///< the observer was fed this frame (at least one channel)
+
+  std::array<FootPose, kSideCount> foot{};  ///< commanded sole poses (planned, uncompensated)
+  FootPose swing_target;                    ///< single support: the landing pose
+  Eigen::Vector2d body_angle = Eigen::Vector2d::Zero();  ///< measured (roll, pitch) used [rad]
+  Eigen::Vector2d landed_foot_angle = Eigen::Vector2d::Zero();  ///< phi_df [rad]
+  Eigen::Vector3d torso_position = Eigen::Vector3d::Zero();  ///< commanded torso origin [m]
+  double torso_yaw = 0;                                      ///< [rad]
+  Eigen::Vector3d com_in_torso = Eigen::Vector3d::Zero();    ///< ch_R of the command [m]
+
+  std::array<AppliedModification, 2> modifications{};  ///< this frame's (count below)
+  int modification_count = 0;
+  std::int64_t modified_steps = 0;  ///< steps moved by >= modified_step_threshold since reset()
+  std::array<std::uint8_t, kSideCount> clamped_joints{};  ///< LegIkResult::clamped per side
+  unsigned controller_status = kFrameOk;                   ///< FrameStatus bits
+  std::uint32_t sensor_flags = kSensorsOk;                 ///< SensorFlag bits
+  std::uint32_t flags = kEngineOk;                         ///< EngineFlag bits
+};
+
+/// The command of one frame: every joint, in rstep's joint order (Joint, kJointNames).
+struct JointCommand {
+  JointAngles angles{};  ///< [rad], within the joint ranges, always finite
+  std::uint32_t flags = kEngineOk;
+};
+
+class WalkingEngine {
+ public:
+  /// An engine that must be initialized before use (step() returns zeros and a flag).
+  WalkingEngine() noexcept;
+  ~WalkingEngine();
+  WalkingEngine(WalkingEngine&&) noexcept;
+  WalkingEngine& operator=(WalkingEngine&&) noexcept;
+  WalkingEngine(const WalkingEngine&) = delete;
+  WalkingEngine& operator=(const WalkingEngine&) = delete;
+
+  /// Checks the description and the parameters, computes the gains, allocates every buffer and
+  /// stands at the world origin (reset()). On error the engine is left uninitialized.
+  std::optional<Error> initialize(const RobotDescription& description,
+                                  const EngineParameters& parameters);
+  /// The same as a factory.
+  static Expected<WalkingEngine> create(const RobotDescription& description,
+                                        const EngineParameters& parameters);
+
+  /// Back to standing, feet at centre +- lateral_distance, CoM above the centre at rest,
+  /// frame 0, no modification, every filter and history cleared.
+  void reset(const Pose2& centre_world = {}) noexcept;
+
+  /// One control frame. Returns the joint command for the next period.
+  const JointCommand& step(const WalkRequest& request, const SensorFrame& sensors) noexcept;
+
+  /// Switches reactive stepping (Algorithm 1) on or off at run time.
+  void setReactiveStepping(bool enabled) noexcept;
+
+  [[nodiscard]] bool initialized() const noexcept { return impl_ != nullptr; }
+  [[nodiscard]] const EngineSignals& signals() const noexcept;
+  [[nodiscard]] const JointCommand& command() const noexcept;
+  /// The footstep plan (timeline, modifications already folded in). Requires initialized().
+  [[nodiscard]] const PatternGenerator& plan() const noexcept;
+  [[nodiscard]] const PreviewController& controller() const noexcept;
+  [[nodiscard]] const NaoKinematics& kinematics() const noexcept;
+  [[nodiscard]] const EngineParameters& parameters() const noexcept;
+  /// The standing joint angles the engine starts from (after reset(): its first command).
+  [[nodiscard]] JointAngles standingPose() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;  // allocated in initialize() only
+};
+
+}  // namespace rstep

@@ -1,0 +1,596 @@
+// The walking engine: the frame order of walking_engine.hpp.
+#include "rstep/core/walking_engine.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+namespace rstep {
+namespace {
+
+constexpr int kMaxPlanned = StepModifierParameters::kMaxSteps;
+constexpr int kModifiedIdRing = 32;
+
+bool finite(const Eigen::Vector3d& v) noexcept { return v.allFinite(); }
+
+Eigen::Matrix3d yawRotation(double yaw) noexcept {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+/// Circular mean of two headings (the torso's heading between the feet).
+double meanYaw(double a, double b) noexcept { return a + 0.5 * wrapAngle(b - a); }
+
+FootPose footOnGround(const Pose2& pose) noexcept {
+  FootPose foot;
+  foot.position_world = {pose.x, pose.y, 0.0};
+  foot.yaw_world = pose.yaw;
+  return foot;
+}
+
+Error rangeError(const std::string& name, double value, const std::string& allowed) {
+  return Error{name, formatValue(value), allowed};
+}
+
+}  // namespace
+
+std::optional<Error> validate(const EngineParameters& p) {
+  if (auto e = validate(p.preview)) return e;
+  if (auto e = validate(p.modifier, p.preview.preview)) return e;
+  if (auto e = validate(p.walking)) return e;
+  if (auto e = validate(p.swing)) return e;
+  if (auto e = validate(p.orientation)) return e;
+  if (auto e = validate(p.sensors)) return e;
+  const double dt = p.preview.dt;
+  const auto same = [dt](double other) { return std::abs(other - dt) <= 1e-12 * dt; };
+  if (!same(p.walking.frame_period)) {
+    return rangeError("walking.frame_period", p.walking.frame_period,
+                      "must equal preview.dt = " + formatValue(dt) + " (s)");
+  }
+  if (!same(p.sensors.control_period)) {
+    return rangeError("sensors.control_period", p.sensors.control_period,
+                      "must equal preview.dt = " + formatValue(dt) + " (s)");
+  }
+  const auto finite_angle = [](double v) { return std::isfinite(v) && std::abs(v) <= 2.1; };
+  const std::pair<const char*, double> arm_angles[] = {
+      {"arms.shoulder_pitch", p.arms.shoulder_pitch}, {"arms.shoulder_roll", p.arms.shoulder_roll},
+      {"arms.elbow_yaw", p.arms.elbow_yaw},           {"arms.elbow_roll", p.arms.elbow_roll},
+      {"arms.wrist_yaw", p.arms.wrist_yaw}};
+  for (const auto& [name, value] : arm_angles) {
+    if (!finite_angle(value)) return rangeError(name, value, "must be finite and in [-2.1, 2.1] (rad)");
+  }
+  if (!std::isfinite(p.arms.swing_gain) || std::abs(p.arms.swing_gain) > 50.0) {
+    return rangeError("arms.swing_gain", p.arms.swing_gain,
+                      "must be finite and in [-50, 50] (rad/m)");
+  }
+  if (p.com_iterations < 1 || p.com_iterations > 10) {
+    return rangeError("engine.com_iterations", p.com_iterations, "must be in 1..10");
+  }
+  if (!std::isfinite(p.torso_pitch) || std::abs(p.torso_pitch) > 0.5) {
+    return rangeError("engine.torso_pitch", p.torso_pitch, "must be finite and in [-0.5, 0.5] (rad)");
+  }
+  if (!std::isfinite(p.modified_step_threshold) || p.modified_step_threshold < 0) {
+    return rangeError("engine.modified_step_threshold", p.modified_step_threshold,
+                      "must be finite and >= 0 (m)");
+  }
+  if (p.horizon_margin < 1 || p.horizon_margin > 1000) {
+    return rangeError("engine.horizon_margin", p.horizon_margin, "must be in 1..1000 (frames)");
+  }
+  return std::nullopt;
+}
+
+struct WalkingEngine::Impl {
+  Impl(EngineParameters p, NaoKinematics k, PatternGenerator pg, ZmpGenerator zg,
+       PreviewController pc, SwingTrajectory sw, OrientationController oc, SensorProcessor sp)
+      : parameters(std::move(p)),
+        kinematics(std::move(k)),
+        plan(std::move(pg)),
+        zmp(std::move(zg)),
+        controller(std::move(pc)),
+        swing(std::move(sw)),
+        orientation(std::move(oc)),
+        sensors(std::move(sp)) {}
+
+  EngineParameters parameters;
+  NaoKinematics kinematics;
+  PatternGenerator plan;
+  ZmpGenerator zmp;
+  PreviewController controller;
+  SwingTrajectory swing;
+  OrientationController orientation;
+  SensorProcessor sensors;
+
+  // Per-frame state (all fixed size).
+  std::int64_t frame = 0;
+  std::int64_t next_reference_frame = 1;  // next p_ref sample to push
+  std::int64_t swing_step_id = -1;        // entry whose swing `swing` carries out
+  Eigen::Vector2d last_amount = Eigen::Vector2d::Zero();  // probe for the vetoes
+  struct StepSum {
+    std::int64_t id = -1;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    bool counted = false;
+  };
+  std::array<StepSum, kModifiedIdRing> modified{};  // recent steps' applied sums
+  int modified_next = 0;
+  Eigen::Vector3d com_in_torso = Eigen::Vector3d::Zero();  // ch_R of the last command
+  double torso_height = 0;                                 // torso z above the soles, standing
+  JointAngles standing{};
+  std::array<PlannedStep, kMaxPlanned> planned{};
+  SensorContext context;  // what was commanded for the frame now being measured
+  MeasuredState measured;
+  ControllerFrame controller_frame;
+  EngineSignals signals;
+  JointCommand command;
+
+  void reset(const Pose2& centre) noexcept;
+  void step(const WalkRequest& request, const SensorFrame& sensor_frame) noexcept;
+
+  /// Joint angles for sole poses (world) and a target CoM (world), torso heading `yaw`;
+  /// updates com_in_torso. Returns the leg IK results.
+  LegsIkResult convert(const std::array<Eigen::Isometry3d, kSideCount>& sole_world,
+                       const Eigen::Vector3d& com_world, double yaw, Side support,
+                       JointAngles& angles, Eigen::Vector3d& torso_world) noexcept;
+  void armAngles(const std::array<Eigen::Isometry3d, kSideCount>& sole_in_torso,
+                 JointAngles& angles) const noexcept;
+  [[nodiscard]] bool ikVeto(const Footstep& landing, const Footstep& support, int axis,
+                            double amount) const noexcept;
+  void addIkVetoes(int count) noexcept;
+  void applyDecision() noexcept;
+  void countModified(std::int64_t id, int axis, double amount) noexcept;
+};
+
+WalkingEngine::WalkingEngine() noexcept = default;
+WalkingEngine::~WalkingEngine() = default;
+WalkingEngine::WalkingEngine(WalkingEngine&&) noexcept = default;
+WalkingEngine& WalkingEngine::operator=(WalkingEngine&&) noexcept = default;
+
+std::optional<Error> WalkingEngine::initialize(const RobotDescription& description,
+                                               const EngineParameters& parameters_in) {
+  impl_.reset();
+  EngineParameters parameters = parameters_in;
+  // The sole outline is the robot's (one source of truth): the plan and the ZMP use it.
+  parameters.walking.foot = description.feet.outline;
+  if (auto e = validate(parameters)) return e;
+  if (std::abs(description.control_period - parameters.preview.dt) >
+      1e-12 * parameters.preview.dt) {
+    return rangeError("robot.control_period", description.control_period,
+                      "must equal preview.dt = " + formatValue(parameters.preview.dt) + " (s)");
+  }
+  auto kinematics = NaoKinematics::create(description);
+  if (!kinematics) return kinematics.error();
+  auto plan = PatternGenerator::create(parameters.walking,
+                                       parameters.preview.preview + parameters.horizon_margin);
+  if (!plan) return plan.error();
+  auto zmp = ZmpGenerator::create(parameters.walking);
+  if (!zmp) return zmp.error();
+  auto controller = PreviewController::create(parameters.preview, parameters.modifier);
+  if (!controller) return controller.error();
+  auto swing = SwingTrajectory::create(parameters.swing);
+  if (!swing) return swing.error();
+  auto orientation = OrientationController::create(parameters.orientation);
+  if (!orientation) return orientation.error();
+  auto sensors = SensorProcessor::create(parameters.sensors, description.feet);
+  if (!sensors) return sensors.error();
+  impl_ = std::make_unique<Impl>(parameters, std::move(*kinematics), std::move(*plan),
+                                 std::move(*zmp), std::move(*controller), std::move(*swing),
+                                 std::move(*orientation), std::move(*sensors));
+  reset();
+  return std::nullopt;
+}
+
+Expected<WalkingEngine> WalkingEngine::create(const RobotDescription& description,
+                                              const EngineParameters& parameters) {
+  WalkingEngine engine;
+  if (auto e = engine.initialize(description, parameters)) return *e;
+  return engine;
+}
+
+void WalkingEngine::reset(const Pose2& centre_world) noexcept {
+  if (impl_) impl_->reset(centre_world);
+}
+
+const JointCommand& WalkingEngine::step(const WalkRequest& request,
+                                        const SensorFrame& sensors) noexcept {
+  static constexpr JointCommand kUninitialized{JointAngles{}, kEngineNotInitialized};
+  if (!impl_) return kUninitialized;
+  impl_->step(request, sensors);
+  return impl_->command;
+}
+
+void WalkingEngine::setReactiveStepping(bool enabled) noexcept {
+  if (impl_) {
+    impl_->parameters.modifier.enabled = enabled;
+    impl_->controller.modifier().setEnabled(enabled);
+  }
+}
+
+const EngineSignals& WalkingEngine::signals() const noexcept {
+  static const EngineSignals kEmpty{};
+  return impl_ ? impl_->signals : kEmpty;
+}
+const JointCommand& WalkingEngine::command() const noexcept {
+  static constexpr JointCommand kUninitialized{JointAngles{}, kEngineNotInitialized};
+  return impl_ ? impl_->command : kUninitialized;
+}
+const PatternGenerator& WalkingEngine::plan() const noexcept { return impl_->plan; }
+const PreviewController& WalkingEngine::controller() const noexcept { return impl_->controller; }
+const NaoKinematics& WalkingEngine::kinematics() const noexcept { return impl_->kinematics; }
+const EngineParameters& WalkingEngine::parameters() const noexcept { return impl_->parameters; }
+JointAngles WalkingEngine::standingPose() const noexcept {
+  return impl_ ? impl_->standing : JointAngles{};
+}
+
+// --- Impl -----------------------------------------------------------------------------------
+
+void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
+  const EngineParameters& p = parameters;
+  frame = 0;
+  swing_step_id = -1;
+  last_amount.setZero();
+  modified.fill(StepSum{});
+  modified_next = 0;
+  orientation.reset();
+  sensors.reset();
+  controller.modifier().setEnabled(p.modifier.enabled);
+
+  plan.reset(centre, 0);
+  WalkRequest stand;
+  stand.walk = false;
+  plan.update(0, stand);
+
+  // The CoM at rest above the centre, the ZMP there too; p_ref[1..N] into the buffers.
+  const Eigen::Vector2d c = zmp.referenceAt(plan, 0);
+  controller.reset({c.x(), 0.0, c.x()}, {c.y(), 0.0, c.y()}, 0);
+  next_reference_frame = 1;
+  while (next_reference_frame <= p.preview.preview) {
+    const Eigen::Vector2d r = zmp.referenceAt(plan, next_reference_frame);
+    controller.pushReference(r.x(), r.y());
+    ++next_reference_frame;
+  }
+
+  // The standing pose: iterate the coordinate conversion from a neutral CoM guess.
+  const Stance stance = plan.stanceAt(0);
+  const std::array<Eigen::Isometry3d, kSideCount> soles{
+      Eigen::Translation3d(stance.left_world.x, stance.left_world.y, 0.0) *
+          Eigen::AngleAxisd(stance.left_world.yaw, Eigen::Vector3d::UnitZ()),
+      Eigen::Translation3d(stance.right_world.x, stance.right_world.y, 0.0) *
+          Eigen::AngleAxisd(stance.right_world.yaw, Eigen::Vector3d::UnitZ())};
+  JointAngles angles{};
+  com_in_torso = kinematics.comInTorso(angles);
+  Eigen::Vector3d torso = Eigen::Vector3d::Zero();
+  const double yaw = meanYaw(stance.left_world.yaw, stance.right_world.yaw);
+  const Eigen::Vector3d com_world{c.x(), c.y(), p.preview.zc};
+  for (int i = 0; i < 8; ++i) convert(soles, com_world, yaw, Side::kLeft, angles, torso);
+  standing = angles;
+  torso_height = torso.z();
+
+  command = JointCommand{angles, kEngineOk};
+  context = SensorContext{};
+  context.foot_world = {footOnGround(stance.left_world), footOnGround(stance.right_world)};
+  context.loaded = {true, true};
+  context.target_com_world = com_world;
+  context.expected_zmp_world = c;
+  measured = MeasuredState{};
+
+  signals = EngineSignals{};
+  signals.foot = context.foot_world;
+  signals.com_target = com_world;
+  signals.zmp_reference = c;
+  signals.zmp_observed = c;
+  signals.zmp_command = c;
+  signals.zmp_rate.setZero();
+  signals.com_observed = c;
+  signals.torso_position = torso;
+  signals.torso_yaw = yaw;
+  signals.com_in_torso = com_in_torso;
+}
+
+LegsIkResult WalkingEngine::Impl::convert(
+    const std::array<Eigen::Isometry3d, kSideCount>& sole_world, const Eigen::Vector3d& com_world,
+    double yaw, Side support, JointAngles& angles, Eigen::Vector3d& torso_world) noexcept {
+  // Section V-D: the torso is placed so that the CoM of the commanded posture (ch_R, in the
+  // torso frame) is at the target c:  torso = c - R ch_R, and f_R = R^T (f_W - torso), which is
+  // f_R = ch_R - c + f_W for an upright torso (R = I).
+  const Eigen::Matrix3d rotation =
+      yawRotation(yaw) *
+      Eigen::AngleAxisd(parameters.torso_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  LegsIkResult legs;
+  for (int pass = 0; pass < parameters.com_iterations; ++pass) {
+    torso_world = com_world - rotation * com_in_torso;
+    Eigen::Isometry3d world_to_torso = Eigen::Isometry3d::Identity();
+    world_to_torso.linear() = rotation.transpose();
+    world_to_torso.translation() = -(rotation.transpose() * torso_world);
+    const std::array<Eigen::Isometry3d, kSideCount> sole_in_torso{
+        world_to_torso * sole_world[0], world_to_torso * sole_world[1]};
+    legs = kinematics.solveLegs(support, sole_in_torso[0], sole_in_torso[1]);
+    legs.writeTo(angles);
+    armAngles(sole_in_torso, angles);
+    com_in_torso = kinematics.comInTorso(angles);
+  }
+  return legs;
+}
+
+void WalkingEngine::Impl::armAngles(const std::array<Eigen::Isometry3d, kSideCount>& sole_in_torso,
+                                    JointAngles& angles) const noexcept {
+  const ArmParameters& a = parameters.arms;
+  const double mid_x = 0.5 * (sole_in_torso[0].translation().x() + sole_in_torso[1].translation().x());
+  const RobotDescription& d = kinematics.description();
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    // The arm counters the opposite leg: forward when that foot is forward.
+    const double x_other = sole_in_torso[index(other(side))].translation().x() - mid_x;
+    const double s = side == Side::kLeft ? 1.0 : -1.0;  // roll and yaw are negated on the right
+    const std::array<double, kArmJointCount> rest{a.shoulder_pitch - a.swing_gain * x_other,
+                                                  s * a.shoulder_roll, s * a.elbow_yaw,
+                                                  s * a.elbow_roll, s * a.wrist_yaw};
+    for (std::size_t j = 0; j < kArmJointCount; ++j) {
+      const JointDescription joint = side == Side::kLeft ? d.arms.joints[j] : mirrored(d.arms.joints[j]);
+      angles[index(rstep::joint(side, static_cast<ArmJoint>(j)))] =
+          std::clamp(rest[j], joint.min, joint.max);
+    }
+  }
+}
+
+bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& support, int axis,
+                                 double amount) const noexcept {
+  // The landing pose (moved by `amount`) and its support foot, torso above their midpoint at
+  // the standing torso height, heading between the feet.
+  Pose2 moved = landing.support_world;
+  (axis == 0 ? moved.x : moved.y) += amount;
+  const Pose2& base = support.support_world;
+  const double yaw = meanYaw(base.yaw, moved.yaw);
+  const Eigen::Vector3d torso{0.5 * (base.x + moved.x), 0.5 * (base.y + moved.y), torso_height};
+  const Eigen::Matrix3d r = yawRotation(yaw);
+  const auto in_torso = [&](const Pose2& pose) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = r.transpose() * yawRotation(pose.yaw);
+    t.translation() = r.transpose() * (Eigen::Vector3d{pose.x, pose.y, 0.0} - torso);
+    return t;
+  };
+  const Side landing_side = landing.side;
+  const Eigen::Isometry3d landing_in_torso = in_torso(moved);
+  const Eigen::Isometry3d support_in_torso = in_torso(base);
+  const LegsIkResult legs = kinematics.solveLegs(
+      other(landing_side), landing_side == Side::kLeft ? landing_in_torso : support_in_torso,
+      landing_side == Side::kLeft ? support_in_torso : landing_in_torso);
+  return !legs.legs[0].reachable() || !legs.legs[1].reachable();
+}
+
+void WalkingEngine::Impl::addIkVetoes(int count) noexcept {
+  const int kmax = std::min(count, parameters.modifier.kmax);
+  const double margin = parameters.walking.veto_margin;
+  for (int k = 0; k < kmax; ++k) {
+    PlannedStep& s = planned[static_cast<std::size_t>(k)];
+    const int i = plan.indexOf(s.id);
+    if (i <= 0) continue;
+    const Footstep& landing = plan.step(i);
+    const Footstep& support = plan.step(i - 1);
+    for (int axis = 0; axis < 2; ++axis) {
+      bool& veto = s.veto[static_cast<std::size_t>(axis)];
+      if (veto) continue;
+      const double probe = last_amount(axis);
+      if (probe != 0) {
+        veto = ikVeto(landing, support, axis, probe);
+      } else {
+        veto = ikVeto(landing, support, axis, margin) && ikVeto(landing, support, axis, -margin);
+      }
+    }
+  }
+}
+
+void WalkingEngine::Impl::countModified(std::int64_t id, int axis, double amount) noexcept {
+  StepSum* entry = nullptr;
+  for (StepSum& known : modified) {
+    if (known.id == id) entry = &known;
+  }
+  if (entry == nullptr) {
+    entry = &modified[static_cast<std::size_t>(modified_next)];
+    modified_next = (modified_next + 1) % kModifiedIdRing;
+    *entry = StepSum{id, Eigen::Vector2d::Zero(), false};
+  }
+  entry->sum(axis) += amount;
+  if (!entry->counted && entry->sum.cwiseAbs().maxCoeff() >= parameters.modified_step_threshold) {
+    entry->counted = true;
+    ++signals.modified_steps;
+  }
+}
+
+void WalkingEngine::Impl::applyDecision() noexcept {
+  const Decision& decision = controller_frame.decision;
+  signals.modification_count = 0;
+  last_amount.setZero();
+  for (int i = 0; i < decision.count; ++i) {
+    const Modification& m = decision.items[static_cast<std::size_t>(i)];
+    const ModificationResult result = plan.applyModification(m.step_id, m.axis, m.amount);
+    const double applied = result.applied ? result.amount : 0.0;
+    if (!result.applied) {
+      signals.flags |= kEngineModificationRefused;
+    } else if (applied != m.amount) {
+      signals.flags |= kEngineModificationClamped;
+    }
+    if (applied != m.amount) {
+      // Keep the buffer equal to the plan: undo the part the plan did not carry out.
+      controller.axis(m.axis).reference().add(m.from_frame, applied - m.amount);
+    }
+    if (applied != 0) countModified(m.step_id, m.axis, applied);
+    last_amount(m.axis) = applied != 0 ? applied : m.amount;
+    AppliedModification& out = signals.modifications[static_cast<std::size_t>(signals.modification_count++)];
+    out.decided = m;
+    out.applied = applied;
+    out.veto = result.veto;
+  }
+}
+
+void WalkingEngine::Impl::step(const WalkRequest& request, const SensorFrame& sensor_frame) noexcept {
+  const EngineParameters& p = parameters;
+  const std::int64_t k = frame;
+  const double dt = p.preview.dt;
+  signals.flags = kEngineOk;
+
+  // 1. Footsteps, 2. the newest reference sample.
+  plan.update(k, request);
+  while (next_reference_frame <= k + p.preview.preview) {
+    const Eigen::Vector2d r = zmp.referenceAt(plan, next_reference_frame);
+    if (!controller.pushReference(r.x(), r.y())) break;
+    ++next_reference_frame;
+  }
+
+  // 3. Sensors: compared with what was commanded for this frame.
+  sensors.process(sensor_frame, context, measured);
+  std::array<AxisMeasurement, 2> measurement{};
+  const bool use_measurement = p.observer_feedback && (measured.com_valid || measured.zmp_valid);
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d& xh = controller.axis(axis).observedState();
+    measurement[static_cast<std::size_t>(axis)] = measured.axisMeasurement(axis, xh(0), xh(2));
+  }
+
+  // 4. Algorithm 1's inputs with vetoes, 5. controller and observer, modifications.
+  const int count = plan.plannedSteps(planned, last_amount);
+  if (p.ik_veto && p.modifier.enabled) addIkVetoes(count);
+  controller.step(use_measurement ? &measurement : nullptr,
+                  std::span<const PlannedStep>(planned.data(), static_cast<std::size_t>(count)),
+                  controller_frame);
+  applyDecision();
+
+  // The command is for frame k + 1.
+  const std::int64_t next = k + 1;
+  const Stance stance = plan.stanceAt(next);
+  const Eigen::Vector2d body_angle =
+      p.orientation_control ? measured.body_angle : Eigen::Vector2d::Zero();
+
+  // 6. Swing leg.
+  std::array<FootPose, kSideCount> foot{footOnGround(stance.left_world),
+                                        footOnGround(stance.right_world)};
+  FootPose swing_target;
+  const bool in_air = stance.phase == Phase::kSingleSupport && stance.step != nullptr;
+  if (in_air) {
+    const Footstep& e = *stance.step;
+    const Side swing_side = other(e.side);
+    swing_target = footOnGround(stance.swing_target_world);
+    const double duration = static_cast<double>(e.end_frame - e.ss_begin_frame) * dt;
+    if (swing_step_id != e.id) {
+      swing.start(footOnGround(e.other_world), swing_target, p.walking.step_height, duration);
+      swing_step_id = e.id;
+    } else if ((swing.landing().position_world - swing_target.position_world).norm() > 1e-9 ||
+               std::abs(swing.landing().yaw_world - swing_target.yaw_world) > 1e-9) {
+      const double t_now = static_cast<double>(k - e.ss_begin_frame) * dt;
+      if (swing.replan(std::max(0.0, t_now), swing_target)) signals.flags |= kEngineSwingReplanned;
+    }
+    const SwingSample sample = swing.evaluate(static_cast<double>(next - e.ss_begin_frame) * dt);
+    foot[index(swing_side)].position_world = sample.position_world;
+    foot[index(swing_side)].yaw_world = sample.yaw_world;
+  } else {
+    swing_step_id = -1;
+  }
+
+  // 7. Orientation controller.
+  const Side support = stance.support;
+  OrientationInput oi;
+  oi.foot_in_air = in_air;
+  oi.body_angle = body_angle;
+  oi.support_world = foot[index(support)].position_world;
+  oi.swing_target_world = foot[index(other(support))].position_world;
+  oi.swing_yaw_world = foot[index(other(support))].yaw_world;
+  oi.com_height = p.preview.zc;
+  const OrientationOutput oo = orientation.update(oi);
+
+  // Sole poses in the world as planned (upright body): feet on the ground carry phi_df (the
+  // body erects gradually), the swing foot the tilt compensation.
+  Eigen::Matrix3d ground_tilt = Eigen::Matrix3d::Identity();
+  if (p.orientation_control) ground_tilt = bodyRotation(oo.landed_foot_angle).transpose();
+  std::array<Eigen::Isometry3d, kSideCount> sole_world{};
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    Eigen::Isometry3d& t = sole_world[index(side)];
+    t = Eigen::Isometry3d::Identity();
+    const FootPose& f = foot[index(side)];
+    if (in_air && side != support && p.orientation_control) {
+      t.linear() = oo.swing.rotation_world;
+      t.translation() = oo.swing.position_world;
+    } else {
+      t.linear() = ground_tilt * yawRotation(f.yaw_world);
+      t.translation() = f.position_world;
+    }
+  }
+
+  // 8. Coordinate conversion, 9. inverse kinematics and arms.
+  const ControllerFrame& cf = controller_frame;
+  const double zc = p.orientation_control ? oo.com_height : p.preview.zc;
+  const Eigen::Vector3d com_target{cf.axes[0].targetCom(), cf.axes[1].targetCom(), zc};
+  const double yaw = meanYaw(foot[0].yaw_world, foot[1].yaw_world);
+  // In double support the foot that carries the weight (nearer the ZMP) is solved exactly.
+  Side ik_support = support;
+  if (stance.phase != Phase::kSingleSupport) {
+    const Eigen::Vector2d z{cf.axes[0].next(2), cf.axes[1].next(2)};
+    const double dl = (foot[0].position_world.head<2>() - z).squaredNorm();
+    const double dr = (foot[1].position_world.head<2>() - z).squaredNorm();
+    ik_support = dl <= dr ? Side::kLeft : Side::kRight;
+  }
+  JointAngles angles = command.angles;
+  Eigen::Vector3d torso = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d com_before = com_in_torso;
+  const bool inputs_finite = finite(com_target) && sole_world[0].matrix().allFinite() &&
+                             sole_world[1].matrix().allFinite();
+  LegsIkResult legs;
+  if (inputs_finite) legs = convert(sole_world, com_target, yaw, ik_support, angles, torso);
+  bool ok = inputs_finite && finite(torso) && finite(com_in_torso);
+  for (double a : angles) ok = ok && std::isfinite(a);
+  if (ok) {
+    angles[index(Joint::kHeadYaw)] = 0;
+    angles[index(Joint::kHeadPitch)] = 0;
+    command.angles = angles;
+    command.flags = kEngineOk;
+    for (Side side : {Side::kLeft, Side::kRight}) {
+      const LegIkResult& leg = legs[side];
+      signals.clamped_joints[index(side)] = leg.clamped;
+      if (leg.clamped != 0) signals.flags |= kEngineIkClamped;
+      if (leg.out_of_reach) signals.flags |= kEngineOutOfReach;
+    }
+  } else {
+    com_in_torso = com_before;  // keep the last command and its CoM
+    signals.flags |= kEngineNonFinite;
+  }
+  command.flags = signals.flags;
+
+  // What the sensors of the next frame are compared with.
+  context.foot_world = foot;
+  context.loaded = {stance.phase != Phase::kSingleSupport || support == Side::kLeft,
+                    stance.phase != Phase::kSingleSupport || support == Side::kRight};
+  context.target_com_world = com_target;
+  context.expected_zmp_world = {cf.axes[0].next(2), cf.axes[1].next(2)};
+
+  // Signals.
+  signals.frame = k;
+  signals.time = static_cast<double>(k) * dt;
+  signals.state = plan.state();
+  signals.phase = stance.phase;
+  signals.support = support;
+  signals.commanded_speed = plan.commandedSpeed();
+  for (int axis = 0; axis < 2; ++axis) {
+    const AxisFrame& a = cf.axes[static_cast<std::size_t>(axis)];
+    signals.zmp_reference(axis) = a.reference_zmp;
+    signals.zmp_observed(axis) = a.observed(2);
+    signals.zmp_command(axis) = a.next(2);
+    signals.zmp_rate(axis) = a.u;
+    signals.com_observed(axis) = a.observed(0);
+    signals.com_velocity_observed(axis) = a.observed(1);
+    signals.observer_error[static_cast<std::size_t>(axis)] = a.error;
+  }
+  signals.zmp_measured = measured.zmp_world;
+  signals.com_measured = measured.com_world;
+  signals.com_target = com_target;
+  signals.measurement_used = use_measurement;
+  signals.foot = foot;
+  signals.swing_target = swing_target;
+  signals.body_angle = measured.body_angle;
+  signals.landed_foot_angle = oo.landed_foot_angle;
+  if (ok) {
+    signals.torso_position = torso;
+    signals.torso_yaw = yaw;
+  }
+  signals.com_in_torso = com_in_torso;
+  signals.controller_status = cf.status;
+  signals.sensor_flags = measured.flags;
+  frame = next;
+}
+
+}  // namespace rstep

@@ -1,0 +1,87 @@
+// `rstep walk --plant lipm`: the walking engine in closed loop with the 3D-LIPM robot
+// (sim::LipmRobot), a per-frame log of every internal signal, a summary and plots.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rstep/core/expected.hpp"
+#include "rstep/core/robot_description.hpp"
+#include "rstep/core/walking_engine.hpp"
+#include "rstep/sim/lipm_plant.hpp"
+
+namespace rstep::experiments {
+
+/// One closed-loop walk. Defaults: walking forward at 0.1 m/s for 10 s.
+struct WalkOptions {
+  Eigen::Vector3d speed{0.1, 0.0, 0.0};  ///< request (vx [m/s], vy [m/s], vtheta [rad/s])
+  double duration = 10.0;                ///< [s], (0, 3600]
+  double start_time = 0.5;               ///< the walk request starts here [s]; standing before
+  /// When the request switches to stop (the robot stops and stands); < 0: never.
+  double stop_time = -1.0;
+  std::vector<sim::Push> pushes;  ///< world frame
+  bool reactive = true;           ///< Algorithm 1 on (EngineParameters::modifier.enabled)
+  bool observer = true;           ///< observer fed by the sensors
+  std::uint64_t seed = 1;         ///< plant noise
+  Eigen::Vector2d com_noise_std = Eigen::Vector2d::Zero();  ///< [m]
+  Eigen::Vector2d zmp_noise_std = Eigen::Vector2d::Zero();  ///< [m]
+  int delay_frames = 0;  ///< plant sensor delay, compensated by the engine (sensors.delay_frames)
+};
+
+/// Refuses options outside their ranges (names "--duration", "--push[i]", ...).
+std::optional<Error> validate(const WalkOptions& options);
+
+/// One row of the log: the frame's signals and the plant's true state.
+struct WalkRow {
+  EngineSignals signals;
+  Eigen::Vector2d com_true = Eigen::Vector2d::Zero();       ///< plant CoM [m]
+  Eigen::Vector2d com_velocity_true = Eigen::Vector2d::Zero();
+  Eigen::Vector2d zmp_true = Eigen::Vector2d::Zero();       ///< plant ZMP [m]
+  double zmp_outside = 0;    ///< distance of the ZMP outside the support polygon [m]
+  double capture_outside = 0;
+  bool fell = false;
+  JointAngles joints{};
+};
+
+struct WalkSummary {
+  bool fell = false;
+  double fall_time = -1;  ///< [s], < 0: no fall
+  std::string fall_reason;  ///< "", "zmp_outside", "capture_point_outside"
+  double duration = 0;      ///< simulated [s]
+  int steps = 0;            ///< touchdowns
+  std::int64_t modified_steps = 0;
+  double max_zmp_error = 0;   ///< max |p of xh[k+1] - p_ref[k+1]| before a fall [m]
+  double max_com_error = 0;   ///< max |observed CoM - true CoM| [m]
+  Eigen::Vector3d average_speed = Eigen::Vector3d::Zero();  ///< over the walking part, world
+  int ik_clamped_frames = 0;
+  int nonfinite_frames = 0;
+};
+
+struct WalkResult {
+  WalkOptions options;
+  std::vector<WalkRow> rows;
+  std::vector<Footstep> footsteps;  ///< every landing of the run (final positions), in order
+  WalkSummary summary;
+};
+
+/// Runs the walk; stops early one second after a fall. Errors: bad options, parameters.
+Expected<WalkResult> runLipmWalk(const RobotDescription& description,
+                                 const EngineParameters& parameters, const WalkOptions& options);
+
+/// log.csv, summary.json, top.png (feet, ZMP, CoM from above), x.png and y.png (over time) in
+/// `dir` (created). Plots are skipped (script and data kept) without gnuplot.
+struct WalkOutputs {
+  std::vector<std::filesystem::path> files;
+  bool plots_rendered = false;
+};
+Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::filesystem::path& dir,
+                                       const std::optional<std::filesystem::path>& gnuplot);
+
+/// summary.json's text.
+std::string walkSummaryJson(const WalkResult& result);
+
+}  // namespace rstep::experiments
