@@ -22,6 +22,7 @@ add_library(rstep_mujoco
   src/model.cpp
   src/simulation.cpp
   src/stance.cpp
+  src/video.cpp
 )
 add_library(rstep::mujoco ALIAS rstep_mujoco)
 target_include_directories(rstep_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -10,3 +10,9 @@ rstep_test(test_mujoco
 )
 target_link_libraries(test_mujoco PRIVATE rstep::mujoco rstep::config mujoco::mujoco)
 target_compile_definitions(test_mujoco PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Rendering: a process of its own (an OpenGL context; it re-runs itself under xvfb-run when
+# there is no display).
+rstep_test(test_mujoco_video test_mujoco_video.cpp)
+target_link_libraries(test_mujoco_video PRIVATE rstep::mujoco rstep::config)
+target_compile_definitions(test_mujoco_video PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
