@@ -11,12 +11,6 @@ namespace {
 
 int periods(double duration, double dt) { return static_cast<int>(std::llround(duration / dt)); }
 
-double outside(const Rectangle& r, const Eigen::Vector2d& p) {
-  const double dx = std::max({r.x_min - p.x(), p.x() - r.x_max, 0.0});
-  const double dy = std::max({r.y_min - p.y(), p.y() - r.y_max, 0.0});
-  return std::hypot(dx, dy);
-}
-
 }  // namespace
 
 std::optional<Error> validate(const MpcWalkOptions& o) {
@@ -112,7 +106,7 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
       corners[count++] = {r->x_max, r->y_max};
       corners[count++] = {r->x_min, r->y_max};
     }
-    std::array<Eigen::Vector2d, 8> hull;
+    std::array<Eigen::Vector2d, 9> hull;  // convexHull needs one more than the input
     const int vertices = sim::convexHull(corners, hull);
     plant.setSupportPolygon(std::span<const Eigen::Vector2d>(hull.data(), vertices));
     // Integrate the plan over the period (Herdt eq. 2) and command its ZMP (eq. 3).
@@ -123,7 +117,7 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     const Eigen::Vector2d z1(sx(0) - h_over_g * sx(2), sy(0) - h_over_g * sy(2));
     result.summary.max_zmp_violation =
         std::max(result.summary.max_zmp_violation,
-                 std::min(outside(region.current, z0), outside(region.previous, z0)));
+                 sim::distanceOutside(std::span<const Eigen::Vector2d>(hull.data(), vertices), z0));
     f.com_world = plant.com();
     f.com_velocity_world = plant.comVelocity();
     f.zmp_world = z0;

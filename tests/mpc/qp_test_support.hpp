@@ -60,8 +60,11 @@ inline void expectSameAsIpopt(const QpProblem& p, const QpInfo& info, const QpSo
   const double scale = std::max(1.0, std::abs(ref.objective));
   EXPECT_LE(std::abs(info.objective - ref.objective), 1e-8 * scale)
       << what << ": rstep " << info.objective << " Ipopt " << ref.objective;
-  EXPECT_LE((solver.x() - ref.x).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + ref.x.cwiseAbs().maxCoeff()))
-      << what;
+  // The same point, measured in the Hessian's norm (the MPC's feet have a weight of 1e-6, so a
+  // Euclidean comparison would test Ipopt's accuracy along directions the cost hardly sees):
+  // for a strictly convex QP, 1/2 |x - x*|_H^2 <= f(x) - f(x*).
+  const Eigen::VectorXd dx = solver.x() - ref.x;
+  EXPECT_LE(0.5 * dx.dot(p.hessian() * dx), 1e-8 * scale) << what;
   // Ipopt's point is feasible as well (so the two optima are comparable).
   if (p.inequalities() > 0) {
     EXPECT_GE((p.ineqVector() - p.ineqMatrix() * ref.x).minCoeff(), -1e-8) << what;

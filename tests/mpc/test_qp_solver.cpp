@@ -77,7 +77,7 @@ TEST(QpSolver, MatchesIpoptOnRandomProblems) {
   QpSolver solver;
   solver.reserve(24, 3, 60);
   int active_total = 0;
-  for (int trial = 0; trial < 700; ++trial) {
+  for (int trial = 0; trial < 700; ++trial) {  // + 300 real MPC instances in test_mpc
     const int n = size(rng);
     const int me = std::min(n - 1, trial % 4 == 0 ? 2 : 0);
     const int mi = std::uniform_int_distribution<int>(0, 2 * n + 10)(rng);

@@ -1,0 +1,225 @@
+// The MPC (Herdt et al. 2010): prediction matrices against their closed forms and against the
+// integrator, parameter errors, the two size policies agreeing, and the closed loop on the LIPM
+// plant (speed reached, constraints held, footsteps moved by a push); its QPs against Ipopt.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "ipopt_reference.hpp"
+#include "qp_test_support.hpp"
+#include "rstep/mpc/herdt_mpc.hpp"
+#include "rstep/mpc/mpc_walk.hpp"
+
+namespace rstep::mpc {
+namespace {
+
+TEST(MpcPrediction, MatchesTheClosedForms) {
+  const double t = 0.1;
+  const double hg = 0.26 / 9.81;
+  const PredictionMatrices m = predictionMatrices(16, t, hg);
+  for (int i = 1; i <= 16; ++i) {
+    EXPECT_DOUBLE_EQ(m.pzs(i - 1, 0), 1.0);
+    EXPECT_DOUBLE_EQ(m.pzs(i - 1, 1), i * t);
+    EXPECT_DOUBLE_EQ(m.pzs(i - 1, 2), i * i * t * t / 2 - hg);
+    EXPECT_DOUBLE_EQ(m.pvs(i - 1, 2), i * t);
+    for (int j = 1; j <= 16; ++j) {
+      const double d = i - j;
+      const double pzu = j <= i ? (3 * d * d + 3 * d + 1) * t * t * t / 6 - t * hg : 0.0;
+      EXPECT_NEAR(m.pzu(i - 1, j - 1), pzu, 1e-15) << i << "," << j;
+      const double pvu = j <= i ? (1 + 2 * d) * t * t / 2 : 0.0;
+      EXPECT_NEAR(m.pvu(i - 1, j - 1), pvu, 1e-15) << i << "," << j;
+    }
+  }
+}
+
+TEST(MpcPrediction, MatchesTheIntegratedJerks) {
+  // Z = Pzs x + Pzu U and C' = Pvs x + Pvu U are what integrating the jerks gives.
+  const double t = 0.05;
+  const double hg = 0.3;
+  const int n = 12;
+  const PredictionMatrices m = predictionMatrices(n, t, hg);
+  Eigen::Vector3d x(0.1, -0.2, 0.7);
+  Eigen::VectorXd u(n);
+  for (int i = 0; i < n; ++i) u(i) = std::sin(1.3 * i) - 0.2 * i;
+  const Eigen::VectorXd z = m.pzs * x + m.pzu * u;
+  const Eigen::VectorXd v = m.pvs * x + m.pvu * u;
+  Eigen::Vector3d s = x;
+  for (int i = 0; i < n; ++i) {
+    s = integrateJerk(s, u(i), t);
+    EXPECT_NEAR(z(i), s(0) - hg * s(2), 1e-12);
+    EXPECT_NEAR(v(i), s(1), 1e-12);
+  }
+}
+
+TEST(MpcParameters, BadValuesNameTheParameter) {
+  auto message = [](const MpcParameters& p) {
+    const auto e = validate(p);
+    return e ? e->message() : std::string("accepted");
+  };
+  MpcParameters p;
+  EXPECT_EQ(validate(p), std::nullopt);
+  p.horizon = 0;
+  EXPECT_EQ(message(p).rfind("mpc.horizon = 0:", 0), 0u) << message(p);
+  p = {};
+  p.alpha = -1;
+  EXPECT_EQ(message(p).rfind("mpc.alpha = -1:", 0), 0u) << message(p);
+  p = {};
+  p.beta = -1e-6;
+  EXPECT_EQ(message(p).rfind("mpc.beta", 0), 0u) << message(p);
+  p = {};
+  p.gamma = 0;
+  EXPECT_EQ(message(p).rfind("mpc.gamma = 0:", 0), 0u) << message(p);
+  p = {};
+  p.reachable = {{0, 0}, {0.1, 0}, {0.2, 0}};  // collinear: no area
+  EXPECT_NE(message(p).find("mpc.reachable"), std::string::npos) << message(p);
+  EXPECT_NE(message(p).find("empty"), std::string::npos) << message(p);
+  p = {};
+  p.reachable.clear();
+  EXPECT_EQ(message(p).rfind("mpc.reachable", 0), 0u) << message(p);
+  p = {};
+  p.zmp_margin = 0.05;  // the foot is 0.088 wide: no ZMP region left
+  EXPECT_EQ(message(p).rfind("mpc.zmp_margin", 0), 0u) << message(p);
+  p = {};
+  p.foot.front = 0;
+  EXPECT_EQ(message(p).rfind("mpc.foot.front", 0), 0u) << message(p);
+  p = {};
+  p.previewed_steps = 1;  // 1.6 s of horizon reach 2 steps of 0.8 s
+  EXPECT_EQ(message(p).rfind("mpc.previewed_steps = 1:", 0), 0u) << message(p);
+  p = {};
+  p.sampling_period = 0;
+  EXPECT_FALSE(HerdtMpc::create(p).hasValue());
+  EXPECT_EQ(HerdtMpc::create(p).error().parameter, "mpc.sampling_period");
+
+  MpcWalkOptions o;
+  o.solve_period = 0.015;
+  ASSERT_TRUE(validate(o).has_value());
+  EXPECT_EQ(validate(o)->parameter, "walk.solve_period");
+}
+
+MpcWalkOptions walkOptions() {
+  MpcWalkOptions o;
+  o.velocity_world = {0.1, 0.0};
+  o.duration = 6.0;
+  return o;
+}
+
+TEST(MpcWalk, ReachesTheRequestedSpeedWithinItsSupport) {
+  for (const SizePolicy policy : {SizePolicy::kFixed, SizePolicy::kVarying}) {
+    MpcWalkOptions o = walkOptions();
+    o.mpc.size_policy = policy;
+    const auto r = runMpcWalk(o);
+    ASSERT_TRUE(r.hasValue()) << r.error().message();
+    const MpcWalkSummary& s = r->summary;
+    EXPECT_FALSE(s.fell) << toString(policy);
+    EXPECT_EQ(s.failed_solves, 0);
+    EXPECT_NEAR(s.mean_velocity_world.x(), 0.1, 0.005);
+    EXPECT_NEAR(s.mean_velocity_world.y(), 0.0, 0.005);
+    // The commanded ZMP stays in the support region (the feet, their hull in double support)
+    // at every plant period, also between the MPC's samples.
+    EXPECT_LT(s.max_zmp_violation, 1e-9);
+    EXPECT_EQ(s.steps, 6);
+    // Footsteps alternate sides and respect the reachable region's lateral bounds.
+    for (std::size_t k = 1; k < r->footsteps.size(); ++k) {
+      const double dy = r->footsteps[k].ankle_world.y() - r->footsteps[k - 1].ankle_world.y();
+      const bool left = r->footsteps[k].phase % 2 == 1;
+      EXPECT_GE((left ? dy : -dy), 0.09 - 1e-9);
+      EXPECT_LE((left ? dy : -dy), 0.22 + 1e-9);
+    }
+  }
+}
+
+TEST(MpcWalk, FixedAndVaryingPoliciesPlanTheSameWalk) {
+  MpcWalkOptions fixed = walkOptions();
+  MpcWalkOptions varying = walkOptions();
+  varying.mpc.size_policy = SizePolicy::kVarying;
+  const auto a = runMpcWalk(fixed);
+  const auto b = runMpcWalk(varying);
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->frames.size(), b->frames.size());
+  for (std::size_t k = 0; k < a->frames.size(); ++k) {
+    EXPECT_LT((a->frames[k].com_world - b->frames[k].com_world).norm(), 1e-7) << k;
+  }
+  // The varying problem changes size, the fixed one does not.
+  int fixed_sizes = 0;
+  int varying_sizes = 0;
+  int last_a = -1;
+  int last_b = -1;
+  for (std::size_t k = 0; k < a->frames.size(); ++k) {
+    if (!a->frames[k].solved) continue;
+    fixed_sizes += a->frames[k].variables != last_a;
+    varying_sizes += b->frames[k].variables != last_b;
+    last_a = a->frames[k].variables;
+    last_b = b->frames[k].variables;
+  }
+  EXPECT_EQ(fixed_sizes, 1);
+  EXPECT_GT(varying_sizes, 4);
+}
+
+TEST(MpcWalk, MovesTheFootstepsAfterAPush) {
+  MpcWalkOptions calm = walkOptions();
+  MpcWalkOptions pushed = walkOptions();
+  // A forward impulse of 1 N s (dv = 0.19 m/s on 5.3 kg) at the second landing.
+  pushed.pushes.push_back({sim::PushKind::kImpulse, 1.6, {1.0, 0.0}, 0.0});
+  const auto a = runMpcWalk(calm);
+  const auto b = runMpcWalk(pushed);
+  ASSERT_TRUE(a && b);
+  EXPECT_FALSE(b->summary.fell);
+  ASSERT_GE(b->footsteps.size(), 3u);
+  // The steps after the push land further forward, by themselves.
+  EXPECT_GT(b->footsteps[1].ankle_world.x(), a->footsteps[1].ankle_world.x() + 0.01);
+  EXPECT_GT(b->footsteps[2].ankle_world.x(), a->footsteps[2].ankle_world.x() + 0.01);
+  // ...and the walk returns to the requested speed.
+  EXPECT_NEAR(b->summary.mean_velocity_world.x(), 0.1, 0.01);
+}
+
+TEST(MpcWalk, FineSamplingWalksToo) {
+  // "MPC at 100 Hz" with the 1.6 s horizon sampled at 0.01 s (160 jerks per axis).
+  MpcWalkOptions o = walkOptions();
+  o.duration = 1.0;  // past the first stance change (0.8 s); 100 solves of 324 variables
+  o.mpc.sampling_period = 0.01;
+  o.mpc.horizon = 160;
+  o.solve_period = 0.01;
+  const auto r = runMpcWalk(o);
+  ASSERT_TRUE(r.hasValue()) << r.error().message();
+  EXPECT_FALSE(r->summary.fell);
+  EXPECT_EQ(r->summary.failed_solves, 0);
+  EXPECT_LT(r->summary.max_zmp_violation, 1e-9);
+}
+
+TEST(MpcQp, MatchesIpoptOnRealInstances) {
+  // The QPs of a pushed walk, both policies, some solved warm: against Ipopt.
+  int instances = 0;
+  for (const SizePolicy policy : {SizePolicy::kFixed, SizePolicy::kVarying}) {
+    MpcParameters p;
+    p.size_policy = policy;
+    p.g = 9.8;
+    auto created = HerdtMpc::create(p);
+    ASSERT_TRUE(created);
+    HerdtMpc mpc = std::move(created).value();
+    Eigen::Vector3d sx = Eigen::Vector3d::Zero();
+    Eigen::Vector3d sy = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 150; ++k) {
+      const double t = 0.1 * k;
+      const MpcSolveInfo info = mpc.solve(t, sx, sy, {0.1, 0.0}, k % 2 == 0);
+      ASSERT_EQ(info.qp.status, QpStatus::kOptimal) << k;
+      const std::string what = std::string(toString(policy)) + " solve " + std::to_string(k);
+      test::expectKkt(mpc.problem(), mpc.solver(), what.c_str());
+      test::expectSameAsIpopt(mpc.problem(), info.qp, mpc.solver(), what.c_str());
+      ++instances;
+      // Follow the plan (the model is exact), with a push now and then.
+      for (int f = 0; f < 10; ++f) {
+        const Eigen::Vector2d jerk = mpc.jerkAt(t + 0.01 * f);
+        sx = integrateJerk(sx, jerk.x(), 0.01);
+        sy = integrateJerk(sy, jerk.y(), 0.01);
+      }
+      if (k % 37 == 20) sx(1) += (k % 2 == 0 ? 0.1 : -0.1);
+    }
+  }
+  EXPECT_EQ(instances, 300);
+}
+
+}  // namespace
+}  // namespace rstep::mpc
