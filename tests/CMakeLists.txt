@@ -39,6 +39,7 @@ endif()
 add_subdirectory(kinematics)
 add_subdirectory(engine_parts)
 add_subdirectory(walking)
+add_subdirectory(engine)
 
 # Suites of the optional targets (each folder guards on its target).
 foreach(part mpc mujoco)

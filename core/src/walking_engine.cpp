@@ -437,6 +437,9 @@ void WalkingEngine::Impl::step(const WalkRequest& request, const SensorFrame& se
 
   // 3. Sensors: compared with what was commanded for this frame.
   sensors.process(sensor_frame, context, measured);
+  // A CoP without a foot that should carry weight is biased towards the other foot: the
+  // observer is better off without it (open loop on the ZMP channel this frame).
+  if (measured.has(kZmpPartial)) measured.zmp_valid = false;
   std::array<AxisMeasurement, 2> measurement{};
   const bool use_measurement = p.observer_feedback && (measured.com_valid || measured.zmp_valid);
   for (int axis = 0; axis < 2; ++axis) {

@@ -1,0 +1,257 @@
+// The walking engine end to end: on the LIPM robot it walks at the requested speed (forward,
+// sideways, turning, in place), never crosses its feet, keeps the reference ZMP inside the
+// support polygon, stops; the API refuses bad parameters and survives bad sensors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "kinematics_test_support.hpp"
+#include "rstep/core/walking_engine.hpp"
+#include "rstep/experiments/walk.hpp"
+#include "rstep/sim/lipm_plant.hpp"
+#include "rstep/sim/lipm_robot.hpp"
+
+namespace rstep {
+namespace {
+
+using experiments::WalkOptions;
+using experiments::WalkResult;
+
+WalkResult walk(const Eigen::Vector3d& speed, double duration, double stop_time = -1) {
+  WalkOptions options;
+  options.speed = speed;
+  options.duration = duration;
+  options.stop_time = stop_time;
+  auto result = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  EXPECT_TRUE(result) << (result ? "" : result.error().message());
+  return result ? *result : WalkResult{};
+}
+
+/// The pose of `b` in the frame of `a`.
+Pose2 relative(const FootPose& a, const FootPose& b) {
+  return relativePose({a.position_world.x(), a.position_world.y(), a.yaw_world},
+                      {b.position_world.x(), b.position_world.y(), b.yaw_world});
+}
+
+struct SpeedCase {
+  const char* name;
+  Eigen::Vector3d speed;
+};
+
+class EngineSpeed : public ::testing::TestWithParam<SpeedCase> {};
+
+TEST_P(EngineSpeed, AverageSpeedEqualsRequestFeetNeverCrossZmpInsidePolygon) {
+  const SpeedCase& c = GetParam();
+  const WalkResult r = walk(c.speed, 8.0);
+  ASSERT_FALSE(r.summary.fell) << "fell at " << r.summary.fall_time;
+  EXPECT_GT(r.summary.steps, 20);
+  EXPECT_EQ(r.summary.nonfinite_frames, 0);
+  EXPECT_EQ(r.summary.ik_clamped_frames, 0);
+  // The CoM's average velocity over the walking part equals the request (world frame; the
+  // turning case is checked by its yaw rate, the translation there follows the heading).
+  if (c.speed.z() == 0) {
+    EXPECT_NEAR(r.summary.average_speed.x(), c.speed.x(), 0.01 + 0.05 * std::abs(c.speed.x()));
+    EXPECT_NEAR(r.summary.average_speed.y(), c.speed.y(), 0.01 + 0.05 * std::abs(c.speed.y()));
+  }
+  EXPECT_NEAR(r.summary.average_speed.z(), c.speed.z(), 0.02 + 0.05 * std::abs(c.speed.z()));
+  // Undisturbed, the controller follows the reference to a fraction of a millimetre and no
+  // step needs a modification.
+  EXPECT_LT(r.summary.max_zmp_error, 0.002);
+  EXPECT_EQ(r.summary.modified_steps, 0);
+
+  const WalkingParameters walking;
+  const double min_lateral = walking.min_lateral_distance;
+  for (const experiments::WalkRow& row : r.rows) {
+    const EngineSignals& s = row.signals;
+    // The left foot stays left of the right one by the minimum lateral distance, in the
+    // right foot's frame (turning clearance aside: 1 cm of slack for the heel).
+    const Pose2 left_in_right = relative(s.foot[index(Side::kRight)], s.foot[index(Side::kLeft)]);
+    ASSERT_GT(left_in_right.y, min_lateral - 0.01) << "t = " << s.time;
+    // The reference ZMP inside the support polygon of its frame (the plant's ZMP saturation
+    // never engaged: plant ZMP == command).
+    EXPECT_LT(row.zmp_outside, 1e-9) << "t = " << s.time;
+    for (double q : row.joints) ASSERT_TRUE(std::isfinite(q));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Requests, EngineSpeed,
+    ::testing::Values(SpeedCase{"forward", {0.1, 0.0, 0.0}}, SpeedCase{"backward", {-0.06, 0.0, 0.0}},
+                      SpeedCase{"left", {0.0, 0.05, 0.0}}, SpeedCase{"right", {0.0, -0.05, 0.0}},
+                      SpeedCase{"turning", {0.0, 0.0, 0.3}}, SpeedCase{"in_place", {0.0, 0.0, 0.0}}),
+    [](const ::testing::TestParamInfo<SpeedCase>& info) { return std::string(info.param.name); });
+
+TEST(WalkingEngine, StopsAndStandsWithFeetTogether) {
+  const WalkResult r = walk({0.1, 0.0, 0.0}, 6.0, 3.0);
+  ASSERT_FALSE(r.summary.fell);
+  const EngineSignals& last = r.rows.back().signals;
+  EXPECT_EQ(last.state, WalkState::kStanding);
+  const Pose2 left_in_right = relative(last.foot[1], last.foot[0]);
+  EXPECT_NEAR(left_in_right.x, 0.0, 1e-9);
+  EXPECT_NEAR(left_in_right.y, 2 * WalkingParameters{}.lateral_distance, 1e-9);
+  // At rest: the CoM above the midpoint of the feet.
+  const Eigen::Vector2d mid = 0.5 * (last.foot[0].position_world + last.foot[1].position_world).head<2>();
+  EXPECT_LT((r.rows.back().com_true - mid).norm(), 0.002);
+}
+
+TEST(WalkingEngine, RefusesBadParametersByName) {
+  const auto message = [](const EngineParameters& p) {
+    WalkingEngine engine;
+    auto e = engine.initialize(test::naoV5(), p);
+    EXPECT_FALSE(engine.initialized());
+    return e ? e->message() : std::string("accepted");
+  };
+  EngineParameters p;
+  p.preview.zc = -0.1;
+  EXPECT_EQ(message(p).rfind("preview.zc = -0.1", 0), 0u) << message(p);
+  p = EngineParameters{};
+  p.walking.frame_period = 0.02;
+  EXPECT_EQ(message(p).rfind("walking.frame_period = 0.02: must equal preview.dt", 0), 0u)
+      << message(p);
+  p = EngineParameters{};
+  p.modifier.kmax = 0;
+  EXPECT_EQ(message(p).rfind("step_modifier.kmax = 0", 0), 0u) << message(p);
+  p = EngineParameters{};
+  p.com_iterations = 0;
+  EXPECT_EQ(message(p).rfind("engine.com_iterations = 0", 0), 0u) << message(p);
+  p = EngineParameters{};
+  p.arms.swing_gain = std::nan("");
+  EXPECT_EQ(message(p).rfind("arms.swing_gain", 0), 0u) << message(p);
+  RobotDescription robot = test::naoV5();
+  robot.control_period = 0.02;
+  WalkingEngine engine;
+  auto e = engine.initialize(robot, EngineParameters{});
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->parameter, "robot.control_period");
+}
+
+TEST(WalkingEngine, UninitializedReturnsZerosAndAFlag) {
+  WalkingEngine engine;
+  const JointCommand& c = engine.step(WalkRequest{}, SensorFrame{});
+  EXPECT_EQ(c.flags, kEngineNotInitialized);
+  for (double q : c.angles) EXPECT_EQ(q, 0.0);
+}
+
+/// The engine with the LIPM robot that produces its sensor frames.
+struct ClosedLoop {
+  WalkingEngine engine;
+  sim::LipmRobot robot;
+
+  static ClosedLoop make() {
+    // No sensor delay on either side (with a 3-frame delay the loop is not yet stable on
+    // this plant: see the notes of the walking-engine issue).
+    EngineParameters parameters;
+    parameters.sensors.delay_frames = 0;
+    auto engine = WalkingEngine::create(test::naoV5(), parameters);
+    EXPECT_TRUE(engine);
+    sim::LipmPlantParameters plant;
+    plant.mass = totalMass(test::naoV5());
+    plant.fall_criterion = sim::FallCriterion::kCapturePoint;
+    plant.delay_frames = parameters.sensors.delay_frames;
+    auto robot = sim::LipmRobot::create(plant, test::naoV5().feet);
+    EXPECT_TRUE(robot);
+    ClosedLoop loop{std::move(*engine), std::move(*robot)};
+    loop.robot.reset(loop.engine);
+    return loop;
+  }
+  const JointCommand& step(const WalkRequest& request, SensorFrame sensors) {
+    const JointCommand& c = engine.step(request, sensors);
+    robot.advance(engine);
+    return c;
+  }
+};
+
+TEST(WalkingEngine, BadSensorsNeverReachTheJoints) {
+  ClosedLoop loop = ClosedLoop::make();
+  WalkingEngine* engine = &loop.engine;
+  const NaoKinematics& kin = engine->kinematics();
+  WalkRequest request{0.1, 0.0, 0.0, true};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 600; ++k) {
+    SensorFrame s = loop.robot.sensors();
+    switch (k % 6) {
+      case 0: s.body_angle = {nan, 0.3}; break;
+      case 1: s.fsr_force[0] = {nan, -1.0, inf, 2.0}; break;
+      case 2: s.joint_angles.fill(nan); break;
+      case 3: s.timestamp = nan; s.gyro_torso.setConstant(inf); break;
+      case 4: for (auto& foot : s.fsr_force) foot.fill(0.0); break;  // no load at all
+      default: s.accelerometer_torso.setConstant(nan); break;
+    }
+    const JointCommand& c = loop.step(request, s);
+    ASSERT_EQ(c.flags & kEngineNonFinite, 0u) << k;
+    for (std::size_t j = 0; j < kJointCount; ++j) ASSERT_TRUE(std::isfinite(c.angles[j])) << k;
+    for (Side side : {Side::kLeft, Side::kRight}) {
+      for (std::size_t j = 0; j < kLegJointCount; ++j) {
+        const JointDescription& d = kin.legJoint(side, static_cast<LegJoint>(j));
+        const double q = c.angles[index(joint(side, static_cast<LegJoint>(j)))];
+        ASSERT_GE(q, d.min - 1e-12);
+        ASSERT_LE(q, d.max + 1e-12);
+      }
+    }
+    ASSERT_TRUE(engine->signals().com_target.allFinite());
+  }
+  EXPECT_NE(engine->signals().sensor_flags, 0u);
+}
+
+TEST(WalkingEngine, OccasionalBadSensorsAreBridgedByTheFallbacks) {
+  // One bad channel every 10th frame: the documented fallbacks (last valid value, channel left
+  // out) keep the walk going on the LIPM robot.
+  ClosedLoop loop = ClosedLoop::make();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 50; ++k) loop.step(WalkRequest{0, 0, 0, false}, loop.robot.sensors());
+  for (int k = 0; k < 600; ++k) {
+    SensorFrame s = loop.robot.sensors();
+    if (k % 10 == 0) s.body_angle.x() = nan;
+    if (k % 10 == 5) s.fsr_force[static_cast<std::size_t>(k % 2)].fill(nan);
+    loop.step(WalkRequest{0.1, 0.0, 0.0, true}, s);
+  }
+  EXPECT_FALSE(loop.robot.plant().fell());
+}
+
+TEST(WalkingEngine, TwoEnginesAreIndependentAndResetReturnsToStanding) {
+  ClosedLoop a = ClosedLoop::make();
+  ClosedLoop b = ClosedLoop::make();
+  const JointAngles standing = a.engine.standingPose();
+  EXPECT_EQ(a.engine.command().angles, standing);
+  WalkRequest request{0.1, 0.0, 0.2, true};
+  // a walks alone for a while; then a, b and a fresh c run: b must match c exactly.
+  for (int k = 0; k < 150; ++k) a.step(request, a.robot.sensors());
+  ClosedLoop c = ClosedLoop::make();
+  for (int k = 0; k < 300; ++k) {
+    a.step(request, a.robot.sensors());
+    const JointCommand& cb = b.step(request, b.robot.sensors());
+    const JointCommand& cc = c.step(request, c.robot.sensors());
+    ASSERT_EQ(cb.angles, cc.angles) << k;
+  }
+  a.engine.reset();
+  EXPECT_EQ(a.engine.command().angles, standing);
+  EXPECT_EQ(a.engine.signals().frame, 0);
+  EXPECT_EQ(a.engine.plan().state(), WalkState::kStanding);
+}
+
+TEST(WalkingEngine, CoordinateConversionPutsTheCommandedCoMOnTarget) {
+  // f_R = ch_R - c + f_W: the CoM of the commanded posture (forward kinematics and mass model),
+  // placed by the commanded support sole, is the target CoM.
+  ClosedLoop loop = ClosedLoop::make();
+  WalkingEngine* engine = &loop.engine;
+  WalkRequest request{0.1, 0.0, 0.0, true};
+  double worst = 0;
+  for (int k = 0; k < 50; ++k) loop.step(WalkRequest{0, 0, 0, false}, loop.robot.sensors());
+  for (int k = 0; k < 400; ++k) {
+    const JointCommand& c = loop.step(request, loop.robot.sensors());
+    const EngineSignals& s = engine->signals();
+    const NaoKinematics& kin = engine->kinematics();
+    const Side support = s.support;
+    const Eigen::Isometry3d sole_in_torso = kin.soleInTorso(support, legAngles(c.angles, support));
+    const Eigen::Vector3d com_in_torso = kin.comInTorso(c.angles);
+    // Torso upright with the feet's heading (straight walk: yaw 0): sole_world = torso + sole_in_torso.
+    const Eigen::Vector3d torso_world = s.foot[index(support)].position_world - sole_in_torso.translation();
+    worst = std::max(worst, (torso_world + com_in_torso - s.com_target).norm());
+  }
+  EXPECT_LT(worst, 2e-3);
+}
+
+}  // namespace
+}  // namespace rstep

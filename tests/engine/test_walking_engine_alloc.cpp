@@ -1,0 +1,49 @@
+// WalkingEngine::step() allocates nothing: walking, turning, stopping, pushed (modifications,
+// swing replans) and with bad sensors, on the LIPM robot (whose per-frame path allocates
+// nothing either).
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "counting_new.hpp"
+#include "kinematics_test_support.hpp"
+#include "rstep/core/walking_engine.hpp"
+#include "rstep/sim/lipm_robot.hpp"
+
+namespace rstep {
+namespace {
+
+TEST(WalkingEngineAllocation, StepAllocatesNothing) {
+  auto engine = WalkingEngine::create(test::naoV5(), EngineParameters{});
+  ASSERT_TRUE(engine);
+  sim::LipmPlantParameters plant;
+  plant.mass = totalMass(test::naoV5());
+  plant.delay_frames = 3;
+  plant.com_noise_std.setConstant(0.001);
+  plant.fall_criterion = sim::FallCriterion::kCapturePoint;
+  const std::array<sim::Push, 2> pushes{sim::Push{sim::PushKind::kForce, 3.0, {6.0, 0.0}, 0.1},
+                                        sim::Push{sim::PushKind::kForce, 6.0, {0.0, 4.0}, 0.1}};
+  auto robot = sim::LipmRobot::create(plant, test::naoV5().feet, pushes);
+  ASSERT_TRUE(robot);
+  robot->reset(*engine);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+
+  const long before = test::allocationCount();
+  std::int64_t modified = 0;
+  for (int k = 0; k < 1200; ++k) {
+    WalkRequest request{0.1, 0.02, k > 600 ? 0.3 : 0.0, k < 1000};
+    SensorFrame sensors = robot->sensors();
+    if (k % 97 == 0) sensors.body_angle.x() = nan;
+    if (k % 89 == 0) sensors.fsr_force[1].fill(nan);
+    engine->step(request, sensors);
+    robot->advance(*engine);
+    modified += engine->signals().modification_count;
+  }
+  engine->reset();
+  const long after = test::allocationCount();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_GT(modified, 0);  // the pushes made Algorithm 1 act
+}
+
+}  // namespace
+}  // namespace rstep
