@@ -126,6 +126,9 @@ Expected<VideoRecorder> VideoRecorder::create(const NaoSimulation& sim,
   mjv_makeScene(m, &impl->scene, 2000);
   mjr_makeContext(m, &impl->context, mjFONTSCALE_100);
   impl->have_scene = true;
+  // Shadows and reflections cost most of a frame in software OpenGL (llvmpipe under Xvfb).
+  impl->scene.flags[mjRND_SHADOW] = 0;
+  impl->scene.flags[mjRND_REFLECTION] = 0;
   mjr_setBuffer(mjFB_OFFSCREEN, &impl->context);
   if (impl->context.currentBuffer != mjFB_OFFSCREEN) {
     return Error{"mujoco.video.display", std::string("DISPLAY=") + display,
