@@ -12,7 +12,8 @@ target_compile_options(rstep_mpc PRIVATE ${RSTEP_WARNINGS})
 # rstep_mpc_walk: the MPC walking on the LIPM plant, and the timing experiment (paper VI-B).
 add_library(rstep_mpc_walk
   src/mpc_walk.cpp
+  src/timing_experiment.cpp
 )
 add_library(rstep::mpc_walk ALIAS rstep_mpc_walk)
-target_link_libraries(rstep_mpc_walk PUBLIC rstep::mpc rstep::sim)
+target_link_libraries(rstep_mpc_walk PUBLIC rstep::mpc rstep::sim rstep::experiments)
 target_compile_options(rstep_mpc_walk PRIVATE ${RSTEP_WARNINGS})

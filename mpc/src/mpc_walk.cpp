@@ -27,6 +27,13 @@ std::optional<Error> validate(const MpcWalkOptions& o) {
                  "must be a multiple of the plant's dt = " + formatValue(dt) +
                      " and <= mpc.sampling_period = " + formatValue(mpc.sampling_period) + " (s)"};
   }
+  const int shadow = periods(o.shadow_solve_period, dt);
+  if (!std::isfinite(o.shadow_solve_period) || o.shadow_solve_period < 0 ||
+      (o.shadow_solve_period > 0 &&
+       (shadow < 1 || std::abs(shadow * dt - o.shadow_solve_period) > 1e-9))) {
+    return Error{"walk.shadow_solve_period", formatValue(o.shadow_solve_period),
+                 "must be 0 or a multiple of the plant's dt = " + formatValue(dt) + " (s)"};
+  }
   if (!std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600) {
     return Error{"walk.duration", formatValue(o.duration), "must be in (0, 3600] (s)"};
   }
@@ -44,6 +51,9 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
   auto created = HerdtMpc::create(parameters);
   if (!created) return created.error();
   HerdtMpc mpc = std::move(created).value();
+  HerdtMpc shadow = mpc;
+  const int shadow_every =
+      o.shadow_solve_period > 0 ? periods(o.shadow_solve_period, o.plant.dt) : 0;
   sim::LipmPlantParameters plant_parameters = o.plant;
   plant_parameters.seed = o.seed;
   auto plant_created = sim::LipmPlant::create(plant_parameters, o.pushes);
@@ -89,6 +99,18 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
       solve_time_sum += f.solve_time_s;
       result.summary.max_solve_time_s = std::max(result.summary.max_solve_time_s, f.solve_time_s);
       if (o.on_progress) o.on_progress(t, result.summary.solves, o.duration);
+    }
+    if (shadow_every > 0 && k % shadow_every == 0) {
+      const Eigen::Vector2d c = plant.com();
+      const Eigen::Vector2d v = plant.comVelocity();
+      const Eigen::Vector3d shx(c.x(), v.x(), (c.x() - zmp.x()) / h_over_g);
+      const Eigen::Vector3d shy(c.y(), v.y(), (c.y() - zmp.y()) / h_over_g);
+      const auto start = std::chrono::steady_clock::now();
+      const MpcSolveInfo info = shadow.solve(t, shx, shy, o.velocity_world, o.warm_start);
+      f.shadow_solve_time_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      f.shadow_solved = true;
+      f.shadow_stance_changed = info.stance_changed;
     }
     // Footsteps that landed (the timeline is the MPC's).
     const int phase = mpc.phaseAt(t);

@@ -32,6 +32,11 @@ struct MpcWalkOptions {
   std::vector<sim::Push> pushes;
   std::uint64_t seed = 1;
   double duration = 8.0;  ///< [s], > 0
+  /// > 0: a second MPC with the same parameters ("shadow") is solved every
+  /// shadow_solve_period [s] (a multiple of plant.dt) on the same plant states and timed, its
+  /// plan never applied. For timing the re-solve of a coarse problem at a higher rate, which
+  /// cannot drive the plant itself (docs/mpc.md, "100 Hz").
+  double shadow_solve_period = 0;
   /// Called after every solve with (time [s], solve number, duration [s]) if set; for
   /// progress output. Not called per plant frame.
   std::function<void(double, int, double)> on_progress;
@@ -51,6 +56,9 @@ struct MpcWalkFrame {
   bool solved = false;          ///< the MPC was solved in this period
   double solve_time_s = 0;      ///< wall time of the solve (build + QP) [s]; 0 if not solved
   bool stance_changed = false;  ///< the first solve of a new step
+  bool shadow_solved = false;   ///< the shadow MPC was solved in this period
+  double shadow_solve_time_s = 0;
+  bool shadow_stance_changed = false;
   QpStatus status = QpStatus::kOptimal;
   int iterations = 0;
   int variables = 0;
