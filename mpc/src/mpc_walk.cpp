@@ -74,16 +74,20 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
   int landed_phase = 1;  // phase 1's support (the left foot) stands from the start
   double solve_time_sum = 0;
 
+  // The state from the plant; c'' from the last commanded ZMP (LIPM: c'' = g/h (c - z)), so
+  // that the commanded ZMP stays continuous.
+  auto plantState = [&](Eigen::Vector3d& x, Eigen::Vector3d& y) {
+    const Eigen::Vector2d c = plant.com();
+    const Eigen::Vector2d v = plant.comVelocity();
+    x << c.x(), v.x(), (c.x() - zmp.x()) / h_over_g;
+    y << c.y(), v.y(), (c.y() - zmp.y()) / h_over_g;
+  };
   for (int k = 0; k < frames && !plant.fell(); ++k) {
     const double t = k * dt;
     MpcWalkFrame f;
     f.time = t;
     if (k % solve_every == 0) {
-      // The state from the plant; c'' from the last commanded ZMP (LIPM: c'' = g/h (c - z)).
-      const Eigen::Vector2d c = plant.com();
-      const Eigen::Vector2d v = plant.comVelocity();
-      sx << c.x(), v.x(), (c.x() - zmp.x()) / h_over_g;
-      sy << c.y(), v.y(), (c.y() - zmp.y()) / h_over_g;
+      plantState(sx, sy);
       const auto start = std::chrono::steady_clock::now();
       const MpcSolveInfo info = mpc.solve(t, sx, sy, o.velocity_world, o.warm_start);
       f.solve_time_s =
@@ -101,10 +105,9 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
       if (o.on_progress) o.on_progress(t, result.summary.solves, o.duration);
     }
     if (shadow_every > 0 && k % shadow_every == 0) {
-      const Eigen::Vector2d c = plant.com();
-      const Eigen::Vector2d v = plant.comVelocity();
-      const Eigen::Vector3d shx(c.x(), v.x(), (c.x() - zmp.x()) / h_over_g);
-      const Eigen::Vector3d shy(c.y(), v.y(), (c.y() - zmp.y()) / h_over_g);
+      Eigen::Vector3d shx;
+      Eigen::Vector3d shy;
+      plantState(shx, shy);
       const auto start = std::chrono::steady_clock::now();
       const MpcSolveInfo info = shadow.solve(t, shx, shy, o.velocity_world, o.warm_start);
       f.shadow_solve_time_s =
@@ -148,16 +151,8 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     plant.advance(z0, z1);
     zmp = z1;
     if (k % solve_every != solve_every - 1) {
-      // Between solves the plan runs open loop on the plant's state, which a push changes:
-      // take the plant's position and velocity, keep the plan's acceleration.
-      const Eigen::Vector2d c = plant.com();
-      const Eigen::Vector2d v = plant.comVelocity();
-      sx(0) = c.x();
-      sx(1) = v.x();
-      sy(0) = c.y();
-      sy(1) = v.y();
-      sx(2) = (c.x() - zmp.x()) / h_over_g;
-      sy(2) = (c.y() - zmp.y()) / h_over_g;
+      // Between solves the plan runs open loop on the plant's state, which a push changes.
+      plantState(sx, sy);
     }
     result.frames.push_back(f);
   }
