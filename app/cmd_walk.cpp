@@ -82,8 +82,9 @@ Expected<sim::Push> parsePush(const std::string& text, double default_duration) 
 
 Command addWalkCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
-      "walk", "Walk in closed loop on a plant (the 3D-LIPM robot) from a speed request, with "
-              "pushes; writes log.csv, plots and summary.json");
+      "walk",
+      "Walk in closed loop on a plant (the 3D-LIPM robot) from a speed request, with "
+      "pushes; writes log.csv, plots and summary.json");
   struct Options {
     std::string plant = "lipm";
     std::string speed = "0.1,0,0";
@@ -128,53 +129,56 @@ Command addWalkCommand(CLI::App& parent) {
   app->add_option("--out", o->out, "output directory (created)")
       ->capture_default_str()
       ->type_name("DIR");
-  return {app, [app, o]() -> int {
-            if (o->plant != "lipm") {
-              return fail(*app,
-                          "--plant = '" + o->plant + "': must be lipm (the MuJoCo plant is " +
-                              "not available in this build)",
-                          kExitUsage);
-            }
-            ex::WalkOptions options;
-            auto speed = parseNumbers(o->speed, "--speed", 3, 3);
-            if (!speed) return fail(*app, speed.error(), kExitUsage);
-            options.speed = {(*speed)[0], (*speed)[1], (*speed)[2]};
-            options.duration = o->duration;
-            options.stop_time = o->stop;
-            for (const std::string& text : o->pushes) {
-              auto push = parsePush(text, o->push_duration);
-              if (!push) return fail(*app, push.error(), kExitUsage);
-              options.pushes.push_back(*push);
-            }
-            options.reactive = !o->no_reactive;
-            options.observer = !o->no_observer;
-            options.seed = o->seed;
-            options.delay_frames = o->delay;
-            options.com_noise_std.setConstant(o->com_noise);
-            options.zmp_noise_std.setConstant(o->zmp_noise);
-            if (auto e = ex::validate(options)) return fail(*app, *e, kExitUsage);
-            const fs::path robot_file = o->robot.empty() ? defaultRobotFile() : fs::path(o->robot);
-            auto robot = config::loadRobotDescription(robot_file);
-            if (!robot) return fail(*app, robot.error(), kExitUsage);
+  return {
+      app, [app, o]() -> int {
+        if (o->plant != "lipm") {
+          return fail(*app,
+                      "--plant = '" + o->plant + "': must be lipm (the MuJoCo plant is " +
+                          "not available in this build)",
+                      kExitUsage);
+        }
+        ex::WalkOptions options;
+        auto speed = parseNumbers(o->speed, "--speed", 3, 3);
+        if (!speed) return fail(*app, speed.error(), kExitUsage);
+        options.speed = {(*speed)[0], (*speed)[1], (*speed)[2]};
+        options.duration = o->duration;
+        options.stop_time = o->stop;
+        for (const std::string& text : o->pushes) {
+          auto push = parsePush(text, o->push_duration);
+          if (!push) return fail(*app, push.error(), kExitUsage);
+          options.pushes.push_back(*push);
+        }
+        options.reactive = !o->no_reactive;
+        options.observer = !o->no_observer;
+        options.seed = o->seed;
+        options.delay_frames = o->delay;
+        options.com_noise_std.setConstant(o->com_noise);
+        options.zmp_noise_std.setConstant(o->zmp_noise);
+        if (auto e = ex::validate(options)) return fail(*app, *e, kExitUsage);
+        const fs::path robot_file = o->robot.empty() ? defaultRobotFile() : fs::path(o->robot);
+        auto robot = config::loadRobotDescription(robot_file);
+        if (!robot) return fail(*app, robot.error(), kExitUsage);
 
-            EngineParameters ep; if (const char* ro = std::getenv("RSTEP_RO")) ep.preview.ro(1, 1) = std::atof(ro); if (const char* t = std::getenv("RSTEP_TR")) ep.walking.zmp_y_transfer = std::atof(t);
-            auto result = ex::runLipmWalk(*robot, ep, options);
-            if (!result) return fail(*app, result.error(), kExitUsage);
-            auto outputs = ex::writeWalkOutputs(*result, o->out, findGnuplotOrWarn());
-            if (!outputs) return fail(*app, outputs.error(), kExitFailure);
-            const ex::WalkSummary& s = result->summary;
-            std::printf(
-                "walk (lipm): %.2f s, %d steps, %lld modified, %s, max |ZMP error| %.4f m, "
-                "average speed (%.3f, %.3f, %.3f)\n",
-                s.duration, s.steps, static_cast<long long>(s.modified_steps),
-                s.fell ? ("FELL at " + std::to_string(s.fall_time) + " s (" + s.fall_reason + ")")
-                             .c_str()
-                       : "no fall",
-                s.max_zmp_error, s.average_speed.x(), s.average_speed.y(), s.average_speed.z());
-            std::printf("wrote %s/: log.csv, summary.json, top, x, y plots%s\n", o->out.c_str(),
-                        outputs->plots_rendered ? "" : " (PNG skipped: no gnuplot)");
-            return kExitOk;
-          }};
+        EngineParameters ep;
+        if (const char* ro = std::getenv("RSTEP_RO")) ep.preview.ro(1, 1) = std::atof(ro);
+        if (const char* t = std::getenv("RSTEP_TR")) ep.walking.zmp_y_transfer = std::atof(t);
+        auto result = ex::runLipmWalk(*robot, ep, options);
+        if (!result) return fail(*app, result.error(), kExitUsage);
+        auto outputs = ex::writeWalkOutputs(*result, o->out, findGnuplotOrWarn());
+        if (!outputs) return fail(*app, outputs.error(), kExitFailure);
+        const ex::WalkSummary& s = result->summary;
+        std::printf(
+            "walk (lipm): %.2f s, %d steps, %lld modified, %s, max |ZMP error| %.4f m, "
+            "average speed (%.3f, %.3f, %.3f)\n",
+            s.duration, s.steps, static_cast<long long>(s.modified_steps),
+            s.fell
+                ? ("FELL at " + std::to_string(s.fall_time) + " s (" + s.fall_reason + ")").c_str()
+                : "no fall",
+            s.max_zmp_error, s.average_speed.x(), s.average_speed.y(), s.average_speed.z());
+        std::printf("wrote %s/: log.csv, summary.json, top, x, y plots%s\n", o->out.c_str(),
+                    outputs->plots_rendered ? "" : " (PNG skipped: no gnuplot)");
+        return kExitOk;
+      }};
 }
 
 }  // namespace rstep::app

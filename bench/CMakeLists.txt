@@ -3,6 +3,12 @@
 # instruction counts under valgrind, so it links benchmark::benchmark without benchmark_main.
 add_executable(rstep_bench bench_controller.cpp)
 target_link_libraries(rstep_bench PRIVATE rstep::core benchmark::benchmark)
+# The whole walking-engine frame (needs the YAML robot description and the LIPM robot).
+if(TARGET rstep::config AND TARGET rstep::sim)
+  target_sources(rstep_bench PRIVATE bench_engine.cpp)
+  target_link_libraries(rstep_bench PRIVATE rstep::config rstep::sim)
+  target_compile_definitions(rstep_bench PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 target_compile_options(rstep_bench PRIVATE ${RSTEP_WARNINGS})
 
 # Smoke test: every benchmark runs (briefly) and the per-frame path reports no allocation.

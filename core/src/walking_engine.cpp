@@ -54,11 +54,14 @@ std::optional<Error> validate(const EngineParameters& p) {
   }
   const auto finite_angle = [](double v) { return std::isfinite(v) && std::abs(v) <= 2.1; };
   const std::pair<const char*, double> arm_angles[] = {
-      {"arms.shoulder_pitch", p.arms.shoulder_pitch}, {"arms.shoulder_roll", p.arms.shoulder_roll},
-      {"arms.elbow_yaw", p.arms.elbow_yaw},           {"arms.elbow_roll", p.arms.elbow_roll},
+      {"arms.shoulder_pitch", p.arms.shoulder_pitch},
+      {"arms.shoulder_roll", p.arms.shoulder_roll},
+      {"arms.elbow_yaw", p.arms.elbow_yaw},
+      {"arms.elbow_roll", p.arms.elbow_roll},
       {"arms.wrist_yaw", p.arms.wrist_yaw}};
   for (const auto& [name, value] : arm_angles) {
-    if (!finite_angle(value)) return rangeError(name, value, "must be finite and in [-2.1, 2.1] (rad)");
+    if (!finite_angle(value))
+      return rangeError(name, value, "must be finite and in [-2.1, 2.1] (rad)");
   }
   if (!std::isfinite(p.arms.swing_gain) || std::abs(p.arms.swing_gain) > 50.0) {
     return rangeError("arms.swing_gain", p.arms.swing_gain,
@@ -68,7 +71,8 @@ std::optional<Error> validate(const EngineParameters& p) {
     return rangeError("engine.com_iterations", p.com_iterations, "must be in 1..10");
   }
   if (!std::isfinite(p.torso_pitch) || std::abs(p.torso_pitch) > 0.5) {
-    return rangeError("engine.torso_pitch", p.torso_pitch, "must be finite and in [-0.5, 0.5] (rad)");
+    return rangeError("engine.torso_pitch", p.torso_pitch,
+                      "must be finite and in [-0.5, 0.5] (rad)");
   }
   if (!std::isfinite(p.modified_step_threshold) || p.modified_step_threshold < 0) {
     return rangeError("engine.modified_step_threshold", p.modified_step_threshold,
@@ -103,8 +107,8 @@ struct WalkingEngine::Impl {
 
   // Per-frame state (all fixed size).
   std::int64_t frame = 0;
-  std::int64_t next_reference_frame = 1;  // next p_ref sample to push
-  std::int64_t swing_step_id = -1;        // entry whose swing `swing` carries out
+  std::int64_t next_reference_frame = 1;                  // next p_ref sample to push
+  std::int64_t swing_step_id = -1;                        // entry whose swing `swing` carries out
   Eigen::Vector2d last_amount = Eigen::Vector2d::Zero();  // probe for the vetoes
   struct StepSum {
     std::int64_t id = -1;
@@ -301,8 +305,8 @@ LegsIkResult WalkingEngine::Impl::convert(
     Eigen::Isometry3d world_to_torso = Eigen::Isometry3d::Identity();
     world_to_torso.linear() = rotation.transpose();
     world_to_torso.translation() = -(rotation.transpose() * torso_world);
-    const std::array<Eigen::Isometry3d, kSideCount> sole_in_torso{
-        world_to_torso * sole_world[0], world_to_torso * sole_world[1]};
+    const std::array<Eigen::Isometry3d, kSideCount> sole_in_torso{world_to_torso * sole_world[0],
+                                                                  world_to_torso * sole_world[1]};
     legs = kinematics.solveLegs(support, sole_in_torso[0], sole_in_torso[1]);
     legs.writeTo(angles);
     armAngles(sole_in_torso, angles);
@@ -314,7 +318,8 @@ LegsIkResult WalkingEngine::Impl::convert(
 void WalkingEngine::Impl::armAngles(const std::array<Eigen::Isometry3d, kSideCount>& sole_in_torso,
                                     JointAngles& angles) const noexcept {
   const ArmParameters& a = parameters.arms;
-  const double mid_x = 0.5 * (sole_in_torso[0].translation().x() + sole_in_torso[1].translation().x());
+  const double mid_x =
+      0.5 * (sole_in_torso[0].translation().x() + sole_in_torso[1].translation().x());
   const RobotDescription& d = kinematics.description();
   for (Side side : {Side::kLeft, Side::kRight}) {
     // The arm counters the opposite leg: forward when that foot is forward.
@@ -324,7 +329,8 @@ void WalkingEngine::Impl::armAngles(const std::array<Eigen::Isometry3d, kSideCou
                                                   s * a.shoulder_roll, s * a.elbow_yaw,
                                                   s * a.elbow_roll, s * a.wrist_yaw};
     for (std::size_t j = 0; j < kArmJointCount; ++j) {
-      const JointDescription joint = side == Side::kLeft ? d.arms.joints[j] : mirrored(d.arms.joints[j]);
+      const JointDescription joint =
+          side == Side::kLeft ? d.arms.joints[j] : mirrored(d.arms.joints[j]);
       angles[index(rstep::joint(side, static_cast<ArmJoint>(j)))] =
           std::clamp(rest[j], joint.min, joint.max);
     }
@@ -414,14 +420,16 @@ void WalkingEngine::Impl::applyDecision() noexcept {
     }
     if (applied != 0) countModified(m.step_id, m.axis, applied);
     last_amount(m.axis) = applied != 0 ? applied : m.amount;
-    AppliedModification& out = signals.modifications[static_cast<std::size_t>(signals.modification_count++)];
+    AppliedModification& out =
+        signals.modifications[static_cast<std::size_t>(signals.modification_count++)];
     out.decided = m;
     out.applied = applied;
     out.veto = result.veto;
   }
 }
 
-void WalkingEngine::Impl::step(const WalkRequest& request, const SensorFrame& sensor_frame) noexcept {
+void WalkingEngine::Impl::step(const WalkRequest& request,
+                               const SensorFrame& sensor_frame) noexcept {
   const EngineParameters& p = parameters;
   const std::int64_t k = frame;
   const double dt = p.preview.dt;

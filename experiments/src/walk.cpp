@@ -34,9 +34,9 @@ std::optional<Error> validate(const WalkOptions& o) {
   }
   if (!std::isfinite(o.stop_time)) return optionError("--stop", o.stop_time, "must be finite (s)");
   if (static_cast<int>(o.pushes.size()) > sim::LipmPlantParameters::kMaxPushes) {
-    return optionError("--push", static_cast<double>(o.pushes.size()),
-                       "at most " + std::to_string(sim::LipmPlantParameters::kMaxPushes) +
-                           " pushes");
+    return optionError(
+        "--push", static_cast<double>(o.pushes.size()),
+        "at most " + std::to_string(sim::LipmPlantParameters::kMaxPushes) + " pushes");
   }
   for (std::size_t i = 0; i < o.pushes.size(); ++i) {
     if (auto e = sim::validate(o.pushes[i], static_cast<int>(i))) return e;
@@ -52,15 +52,16 @@ std::optional<Error> validate(const WalkOptions& o) {
       return optionError("--zmp-noise", o.zmp_noise_std(i), "must be in [0, 0.1] (m)");
   }
   if (o.delay_frames < 0 || o.delay_frames > sim::LipmPlantParameters::kMaxDelay) {
-    return optionError("--delay", o.delay_frames,
-                       "must be in 0.." + std::to_string(sim::LipmPlantParameters::kMaxDelay) +
-                           " (frames)");
+    return optionError(
+        "--delay", o.delay_frames,
+        "must be in 0.." + std::to_string(sim::LipmPlantParameters::kMaxDelay) + " (frames)");
   }
   return std::nullopt;
 }
 
 Expected<WalkResult> runLipmWalk(const RobotDescription& description,
-                                 const EngineParameters& parameters_in, const WalkOptions& options) {
+                                 const EngineParameters& parameters_in,
+                                 const WalkOptions& options) {
   if (auto e = validate(options)) return *e;
   EngineParameters parameters = parameters_in;
   parameters.modifier.enabled = options.reactive;
@@ -81,8 +82,8 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
   // The ZMP saturates at the support polygon (LipmRobot): a fall is the capture point leaving
   // it for capture_time (docs/plant.md).
   plant.fall_criterion = sim::FallCriterion::kCapturePoint;
-  auto robot = sim::LipmRobot::create(plant, description.feet, options.pushes,
-                                      parameters.sensors.pivot);
+  auto robot =
+      sim::LipmRobot::create(plant, description.feet, options.pushes, parameters.sensors.pivot);
   if (!robot) return robot.error();
 
   WalkResult result;
@@ -101,7 +102,8 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
   for (std::int64_t k = 0; k < frames; ++k) {
     const double t = static_cast<double>(k) * dt;
     WalkRequest request;
-    const bool walking = t >= options.start_time && (options.stop_time < 0 || t < options.stop_time);
+    const bool walking =
+        t >= options.start_time && (options.stop_time < 0 || t < options.stop_time);
     request.walk = walking;
     if (walking) {
       request.vx = options.speed.x();
@@ -125,8 +127,8 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
 
     // Touchdowns: a new landing entry begins.
     const Stance stance = engine->plan().stanceAt(sig.frame);
-    if (stance.step != nullptr && stance.step->landing &&
-        stance.step->begin_frame == sig.frame && stance.step->id != last_landing_id) {
+    if (stance.step != nullptr && stance.step->landing && stance.step->begin_frame == sig.frame &&
+        stance.step->id != last_landing_id) {
       last_landing_id = stance.step->id;
       ++s.steps;
       result.footsteps.push_back(*stance.step);
@@ -214,10 +216,12 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
   add("frame", [](const WalkRow& r) { return static_cast<double>(r.signals.frame); });
   add("state", [](const WalkRow& r) { return static_cast<double>(r.signals.state); });
   add("phase", [](const WalkRow& r) { return static_cast<double>(r.signals.phase); });
-  add("support_left", [](const WalkRow& r) { return r.signals.support == Side::kLeft ? 1.0 : 0.0; });
+  add("support_left",
+      [](const WalkRow& r) { return r.signals.support == Side::kLeft ? 1.0 : 0.0; });
   const char* axes = "xy";
   for (int i = 0; i < 3; ++i) {
-    add(std::string("speed_cmd_") + "xyt"[i], [i](const WalkRow& r) { return r.signals.commanded_speed(i); });
+    add(std::string("speed_cmd_") + "xyt"[i],
+        [i](const WalkRow& r) { return r.signals.commanded_speed(i); });
   }
   for (int i = 0; i < 2; ++i) {
     const std::string a(1, axes[i]);
@@ -233,8 +237,9 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
     add("com_vel_true_" + a, [i](const WalkRow& r) { return r.com_velocity_true(i); });
     add("com_target_" + a, [i](const WalkRow& r) { return r.signals.com_target(i); });
     for (int j = 0; j < 3; ++j) {
-      add("obs_err_" + a + std::to_string(j),
-          [i, j](const WalkRow& r) { return r.signals.observer_error[static_cast<std::size_t>(i)](j); });
+      add("obs_err_" + a + std::to_string(j), [i, j](const WalkRow& r) {
+        return r.signals.observer_error[static_cast<std::size_t>(i)](j);
+      });
     }
     add("modification_" + a, [i](const WalkRow& r) {
       double sum = 0;
@@ -249,7 +254,8 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
   for (Side side : {Side::kLeft, Side::kRight}) {
     const std::string f = side == Side::kLeft ? "foot_l_" : "foot_r_";
     for (int j = 0; j < 3; ++j) {
-      add(f + "xyz"[j], [side, j](const WalkRow& r) { return r.signals.foot[index(side)].position_world(j); });
+      add(f + "xyz"[j],
+          [side, j](const WalkRow& r) { return r.signals.foot[index(side)].position_world(j); });
     }
     add(f + "yaw", [side](const WalkRow& r) { return r.signals.foot[index(side)].yaw_world; });
   }
@@ -260,12 +266,15 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
   add("landed_roll", [](const WalkRow& r) { return r.signals.landed_foot_angle.x(); });
   add("landed_pitch", [](const WalkRow& r) { return r.signals.landed_foot_angle.y(); });
   for (int j = 0; j < 3; ++j) {
-    add(std::string("torso_") + "xyz"[j], [j](const WalkRow& r) { return r.signals.torso_position(j); });
+    add(std::string("torso_") + "xyz"[j],
+        [j](const WalkRow& r) { return r.signals.torso_position(j); });
   }
-  add("modified_steps", [](const WalkRow& r) { return static_cast<double>(r.signals.modified_steps); });
+  add("modified_steps",
+      [](const WalkRow& r) { return static_cast<double>(r.signals.modified_steps); });
   add("engine_flags", [](const WalkRow& r) { return static_cast<double>(r.signals.flags); });
   add("sensor_flags", [](const WalkRow& r) { return static_cast<double>(r.signals.sensor_flags); });
-  add("controller_status", [](const WalkRow& r) { return static_cast<double>(r.signals.controller_status); });
+  add("controller_status",
+      [](const WalkRow& r) { return static_cast<double>(r.signals.controller_status); });
   add("zmp_outside", [](const WalkRow& r) { return r.zmp_outside; });
   add("capture_outside", [](const WalkRow& r) { return r.capture_outside; });
   add("fell", [](const WalkRow& r) { return r.fell ? 1.0 : 0.0; });
@@ -319,12 +328,15 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
     }
     top.series.push_back(std::move(s));
   }
-  top.series.push_back(series("reference ZMP", [](const WalkRow& r) { return r.signals.zmp_reference.x(); },
-                              [](const WalkRow& r) { return r.signals.zmp_reference.y(); }, "#1f77b4", true));
-  top.series.push_back(series("ZMP (plant)", [](const WalkRow& r) { return r.zmp_true.x(); },
-                              [](const WalkRow& r) { return r.zmp_true.y(); }, "#ff7f0e", false));
-  top.series.push_back(series("CoM (plant)", [](const WalkRow& r) { return r.com_true.x(); },
-                              [](const WalkRow& r) { return r.com_true.y(); }, "#d62728", false));
+  top.series.push_back(series(
+      "reference ZMP", [](const WalkRow& r) { return r.signals.zmp_reference.x(); },
+      [](const WalkRow& r) { return r.signals.zmp_reference.y(); }, "#1f77b4", true));
+  top.series.push_back(series(
+      "ZMP (plant)", [](const WalkRow& r) { return r.zmp_true.x(); },
+      [](const WalkRow& r) { return r.zmp_true.y(); }, "#ff7f0e", false));
+  top.series.push_back(series(
+      "CoM (plant)", [](const WalkRow& r) { return r.com_true.x(); },
+      [](const WalkRow& r) { return r.com_true.y(); }, "#d62728", false));
   std::vector<LinePlot> plots{top};
   for (int i = 0; i < 2; ++i) {
     LinePlot p;
@@ -332,18 +344,27 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
     p.x_label = "time [s]";
     p.y_label = std::string(1, axes[i]) + " [m]";
     p.markers = markers;
-    p.series.push_back(series("reference ZMP", [dt = rows.empty() ? 0.0 : (rows.size() > 1 ? rows[1].signals.time - rows[0].signals.time : 0.0)](const WalkRow& r) { return r.signals.time + dt; },
-                              [i](const WalkRow& r) { return r.signals.zmp_reference(i); }, "#1f77b4", true));
-    p.series.push_back(series("observed ZMP", [](const WalkRow& r) { return r.signals.time; },
-                              [i](const WalkRow& r) { return r.signals.zmp_observed(i); }, "#ff7f0e", false));
-    p.series.push_back(series("ZMP (plant)", [](const WalkRow& r) { return r.signals.time; },
-                              [i](const WalkRow& r) { return r.zmp_true(i); }, "#17becf", false));
-    p.series.push_back(series("measured CoM", [](const WalkRow& r) { return r.signals.time; },
-                              [i](const WalkRow& r) { return r.signals.com_measured(i); }, "#8c564b", true));
-    p.series.push_back(series("observed CoM", [](const WalkRow& r) { return r.signals.time; },
-                              [i](const WalkRow& r) { return r.signals.com_observed(i); }, "#d62728", false));
-    p.series.push_back(series("CoM (plant)", [](const WalkRow& r) { return r.signals.time; },
-                              [i](const WalkRow& r) { return r.com_true(i); }, "black", false));
+    p.series.push_back(series(
+        "reference ZMP",
+        [dt = rows.empty() ? 0.0
+                           : (rows.size() > 1 ? rows[1].signals.time - rows[0].signals.time : 0.0)](
+            const WalkRow& r) { return r.signals.time + dt; },
+        [i](const WalkRow& r) { return r.signals.zmp_reference(i); }, "#1f77b4", true));
+    p.series.push_back(series(
+        "observed ZMP", [](const WalkRow& r) { return r.signals.time; },
+        [i](const WalkRow& r) { return r.signals.zmp_observed(i); }, "#ff7f0e", false));
+    p.series.push_back(series(
+        "ZMP (plant)", [](const WalkRow& r) { return r.signals.time; },
+        [i](const WalkRow& r) { return r.zmp_true(i); }, "#17becf", false));
+    p.series.push_back(series(
+        "measured CoM", [](const WalkRow& r) { return r.signals.time; },
+        [i](const WalkRow& r) { return r.signals.com_measured(i); }, "#8c564b", true));
+    p.series.push_back(series(
+        "observed CoM", [](const WalkRow& r) { return r.signals.time; },
+        [i](const WalkRow& r) { return r.signals.com_observed(i); }, "#d62728", false));
+    p.series.push_back(series(
+        "CoM (plant)", [](const WalkRow& r) { return r.signals.time; },
+        [i](const WalkRow& r) { return r.com_true(i); }, "black", false));
     plots.push_back(std::move(p));
   }
   const char* stems[] = {"top", "x", "y"};

@@ -40,7 +40,8 @@ Eigen::Vector2d projectIntoPolygon(std::span<const Eigen::Vector2d> polygon,
     const Eigen::Vector2d& a = polygon[i];
     const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
     const Eigen::Vector2d ab = b - a;
-    const double t = ab.squaredNorm() > 0 ? std::clamp((point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double t =
+        ab.squaredNorm() > 0 ? std::clamp((point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     const Eigen::Vector2d q = a + t * ab;
     const double d = (point - q).squaredNorm();
     if (d < best_distance) {
@@ -178,10 +179,9 @@ void LipmRobot::advance(const WalkingEngine& engine) noexcept {
       if (!c->loaded[index(side)]) continue;
       const FootOutline& o = feet_.outline;
       const double sg = sign(side);
-      const std::array<Eigen::Vector2d, 4> local{Eigen::Vector2d{o.front, sg * o.outer},
-                                                 Eigen::Vector2d{o.front, -sg * o.inner},
-                                                 Eigen::Vector2d{-o.back, -sg * o.inner},
-                                                 Eigen::Vector2d{-o.back, sg * o.outer}};
+      const std::array<Eigen::Vector2d, 4> local{
+          Eigen::Vector2d{o.front, sg * o.outer}, Eigen::Vector2d{o.front, -sg * o.inner},
+          Eigen::Vector2d{-o.back, -sg * o.inner}, Eigen::Vector2d{-o.back, sg * o.outer}};
       const FootPose& f = c->foot[index(side)];
       for (const Eigen::Vector2d& l : local) {
         corners[static_cast<std::size_t>(n++)] =
@@ -189,19 +189,21 @@ void LipmRobot::advance(const WalkingEngine& engine) noexcept {
       }
     }
   }
-  polygon_count_ = convexHull(std::span<const Eigen::Vector2d>(corners.data(), static_cast<std::size_t>(n)),
-                              polygon_);
+  polygon_count_ = convexHull(
+      std::span<const Eigen::Vector2d>(corners.data(), static_cast<std::size_t>(n)), polygon_);
   if (polygon_count_ >= 3) {
-    plant_.setSupportPolygon(std::span<const Eigen::Vector2d>(polygon_.data(),
-                                                              static_cast<std::size_t>(polygon_count_)));
+    plant_.setSupportPolygon(std::span<const Eigen::Vector2d>(
+        polygon_.data(), static_cast<std::size_t>(polygon_count_)));
   }
   // The plant realizes the engine's input, the ZMP rate u of eq. (5): the LIPM is then the
   // controller's model (plus pushes), and the observer sees what the pushes did.
   // The ZMP cannot leave the support polygon: beyond its edge the feet would tip, so the
   // realized ZMP stops at the edge (saturation) and the CoM accelerates; the fall test is then
   // the capture point's (docs/plant.md).
-  const std::span<const Eigen::Vector2d> polygon(polygon_.data(), static_cast<std::size_t>(polygon_count_));
-  const Eigen::Vector2d zmp_begin = saturate_ ? projectIntoPolygon(polygon, plant_.zmp()) : plant_.zmp();
+  const std::span<const Eigen::Vector2d> polygon(polygon_.data(),
+                                                 static_cast<std::size_t>(polygon_count_));
+  const Eigen::Vector2d zmp_begin =
+      saturate_ ? projectIntoPolygon(polygon, plant_.zmp()) : plant_.zmp();
   Eigen::Vector2d zmp_end = zmp_begin + plant_.parameters().dt * s.zmp_rate;
   if (saturate_) zmp_end = projectIntoPolygon(polygon, zmp_end);
   plant_.advance(zmp_begin, zmp_end);
@@ -245,7 +247,8 @@ void LipmRobot::synthesize(const JointAngles& joints) noexcept {
   Eigen::Vector2d residual = Eigen::Vector2d::Zero();
   if (c.loaded[0] && c.loaded[1]) {
     const Eigen::Vector2d d = pl - pr;
-    share_left = d.squaredNorm() > 0 ? std::clamp((cop - pr).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.5;
+    share_left =
+        d.squaredNorm() > 0 ? std::clamp((cop - pr).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.5;
     residual = cop - (share_left * pl + (1.0 - share_left) * pr);
   }
   for (Side side : {Side::kLeft, Side::kRight}) {
@@ -256,9 +259,8 @@ void LipmRobot::synthesize(const JointAngles& joints) noexcept {
       continue;
     }
     const FootPose& f = c.foot[index(side)];
-    const Eigen::Vector2d target = (c.loaded[0] && c.loaded[1])
-                                       ? Eigen::Vector2d(f.position_world.head<2>() + residual)
-                                       : cop;
+    const Eigen::Vector2d target =
+        (c.loaded[0] && c.loaded[1]) ? Eigen::Vector2d(f.position_world.head<2>() + residual) : cop;
     const Eigen::Vector2d local = rotate(-f.yaw_world, target - f.position_world.head<2>());
     std::array<Eigen::Vector2d, kFsrCount> positions{};
     for (std::size_t i = 0; i < kFsrCount; ++i) {

@@ -77,9 +77,10 @@ TEST_P(EngineSpeed, AverageSpeedEqualsRequestFeetNeverCrossZmpInsidePolygon) {
 
 INSTANTIATE_TEST_SUITE_P(
     Requests, EngineSpeed,
-    ::testing::Values(SpeedCase{"forward", {0.1, 0.0, 0.0}}, SpeedCase{"backward", {-0.06, 0.0, 0.0}},
-                      SpeedCase{"left", {0.0, 0.05, 0.0}}, SpeedCase{"right", {0.0, -0.05, 0.0}},
-                      SpeedCase{"turning", {0.0, 0.0, 0.3}}, SpeedCase{"in_place", {0.0, 0.0, 0.0}}),
+    ::testing::Values(SpeedCase{"forward", {0.1, 0.0, 0.0}},
+                      SpeedCase{"backward", {-0.06, 0.0, 0.0}}, SpeedCase{"left", {0.0, 0.05, 0.0}},
+                      SpeedCase{"right", {0.0, -0.05, 0.0}}, SpeedCase{"turning", {0.0, 0.0, 0.3}},
+                      SpeedCase{"in_place", {0.0, 0.0, 0.0}}),
     [](const ::testing::TestParamInfo<SpeedCase>& info) { return std::string(info.param.name); });
 
 TEST(WalkingEngine, StopsAndStandsWithFeetTogether) {
@@ -91,7 +92,8 @@ TEST(WalkingEngine, StopsAndStandsWithFeetTogether) {
   EXPECT_NEAR(left_in_right.x, 0.0, 1e-9);
   EXPECT_NEAR(left_in_right.y, 2 * WalkingParameters{}.lateral_distance, 1e-9);
   // At rest: the CoM above the midpoint of the feet.
-  const Eigen::Vector2d mid = 0.5 * (last.foot[0].position_world + last.foot[1].position_world).head<2>();
+  const Eigen::Vector2d mid =
+      0.5 * (last.foot[0].position_world + last.foot[1].position_world).head<2>();
   EXPECT_LT((r.rows.back().com_true - mid).norm(), 0.002);
 }
 
@@ -172,12 +174,25 @@ TEST(WalkingEngine, BadSensorsNeverReachTheJoints) {
   for (int k = 0; k < 600; ++k) {
     SensorFrame s = loop.robot.sensors();
     switch (k % 6) {
-      case 0: s.body_angle = {nan, 0.3}; break;
-      case 1: s.fsr_force[0] = {nan, -1.0, inf, 2.0}; break;
-      case 2: s.joint_angles.fill(nan); break;
-      case 3: s.timestamp = nan; s.gyro_torso.setConstant(inf); break;
-      case 4: for (auto& foot : s.fsr_force) foot.fill(0.0); break;  // no load at all
-      default: s.accelerometer_torso.setConstant(nan); break;
+      case 0:
+        s.body_angle = {nan, 0.3};
+        break;
+      case 1:
+        s.fsr_force[0] = {nan, -1.0, inf, 2.0};
+        break;
+      case 2:
+        s.joint_angles.fill(nan);
+        break;
+      case 3:
+        s.timestamp = nan;
+        s.gyro_torso.setConstant(inf);
+        break;
+      case 4:
+        for (auto& foot : s.fsr_force) foot.fill(0.0);
+        break;  // no load at all
+      default:
+        s.accelerometer_torso.setConstant(nan);
+        break;
     }
     const JointCommand& c = loop.step(request, s);
     ASSERT_EQ(c.flags & kEngineNonFinite, 0u) << k;
@@ -246,8 +261,10 @@ TEST(WalkingEngine, CoordinateConversionPutsTheCommandedCoMOnTarget) {
     const Side support = s.support;
     const Eigen::Isometry3d sole_in_torso = kin.soleInTorso(support, legAngles(c.angles, support));
     const Eigen::Vector3d com_in_torso = kin.comInTorso(c.angles);
-    // Torso upright with the feet's heading (straight walk: yaw 0): sole_world = torso + sole_in_torso.
-    const Eigen::Vector3d torso_world = s.foot[index(support)].position_world - sole_in_torso.translation();
+    // Torso upright with the feet's heading (straight walk: yaw 0): sole_world = torso +
+    // sole_in_torso.
+    const Eigen::Vector3d torso_world =
+        s.foot[index(support)].position_world - sole_in_torso.translation();
     worst = std::max(worst, (torso_world + com_in_torso - s.com_target).norm());
   }
   EXPECT_LT(worst, 2e-3);

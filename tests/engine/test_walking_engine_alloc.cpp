@@ -14,11 +14,12 @@ namespace rstep {
 namespace {
 
 TEST(WalkingEngineAllocation, StepAllocatesNothing) {
-  auto engine = WalkingEngine::create(test::naoV5(), EngineParameters{});
+  EngineParameters parameters;
+  parameters.sensors.delay_frames = 0;
+  auto engine = WalkingEngine::create(test::naoV5(), parameters);
   ASSERT_TRUE(engine);
   sim::LipmPlantParameters plant;
   plant.mass = totalMass(test::naoV5());
-  plant.delay_frames = 3;
   plant.com_noise_std.setConstant(0.001);
   plant.fall_criterion = sim::FallCriterion::kCapturePoint;
   const std::array<sim::Push, 2> pushes{sim::Push{sim::PushKind::kForce, 3.0, {6.0, 0.0}, 0.1},

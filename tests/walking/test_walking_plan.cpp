@@ -456,22 +456,16 @@ TEST(PatternGenerator, ModificationMovesThatStepAndEveryLaterOneAndTheZmpFollows
     EXPECT_EQ(now.support_world.y, old.support_world.y);
     EXPECT_NEAR(now.other_world.x - old.other_world.x, i > k ? 0.01 : 0.0, 1e-15);
   }
-  // The ZMP: unchanged before the landing, shifted by the whole amount from the single
-  // support of that step on, and part of it in its double support.
+  // The ZMP: unchanged before the landing, shifted by the whole amount from the landing on
+  // (its double support too: the preview buffer's Theorem-1 shift, Footstep::modification_world).
   const Footstep& moved = w.plan.step(k);
+  EXPECT_NEAR(moved.modification_world.x(), 0.01, 1e-15);
+  EXPECT_EQ(moved.modification_world.y(), 0.0);
   for (std::int64_t f = w.plan.now(); f <= last; ++f) {
     const Eigen::Vector2d dz =
         w.zmp.referenceAt(w.plan, f) - zmp_before[static_cast<std::size_t>(f - w.plan.now())];
     EXPECT_NEAR(dz.y(), 0, 1e-15);
-    if (f < moved.begin_frame) {
-      EXPECT_NEAR(dz.x(), 0, 1e-15) << f;
-    } else if (f >= moved.ss_begin_frame) {
-      EXPECT_NEAR(dz.x(), 0.01, 1e-12) << f;
-    } else {
-      const double t = static_cast<double>(f - moved.begin_frame) /
-                       static_cast<double>(moved.ss_begin_frame - moved.begin_frame);
-      EXPECT_NEAR(dz.x(), 0.01 * t, 1e-12) << f;
-    }
+    EXPECT_NEAR(dz.x(), f < moved.begin_frame ? 0.0 : 0.01, 1e-12) << f;
   }
   // Later planning continues from the moved steps.
   const Footstep last_before = w.plan.step(w.plan.stepCount() - 1);

@@ -72,11 +72,11 @@ struct EngineParameters {
   /// the exact one: on a physical LIPM the Euler step (4) leaves a steady observer error that
   /// Algorithm 1 would turn into a drift of every footstep (docs/walking.md).
   PreviewParameters preview{.discretization = LipmDiscretization::kExact};
-  StepModifierParameters modifier;   ///< Algorithm 1 (modifier.enabled: reactive stepping)
-  WalkingParameters walking;         ///< pattern and ZMP generator; foot outline from the robot
-  SwingParameters swing;             ///< swing foot shape
-  OrientationParameters orientation; ///< gamma1, gamma2
-  SensorParameters sensors;          ///< delay, ranges, fallbacks
+  StepModifierParameters modifier;    ///< Algorithm 1 (modifier.enabled: reactive stepping)
+  WalkingParameters walking;          ///< pattern and ZMP generator; foot outline from the robot
+  SwingParameters swing;              ///< swing foot shape
+  OrientationParameters orientation;  ///< gamma1, gamma2
+  SensorParameters sensors;           ///< delay, ranges, fallbacks
   ArmParameters arms;
 
   /// Feed the observer with the measured CoM and ZMP (eq. 8). false: open loop, the observer
@@ -90,7 +90,7 @@ struct EngineParameters {
   bool ik_veto = true;
   /// Forward/inverse kinematics passes per frame for the coordinate conversion (1 = the
   /// authors' one pass with last frame's CoM; more passes converge ch_R within the frame).
-  int com_iterations = 2;
+  int com_iterations = 1;
   /// Torso pitch in the world frame [rad] (positive: leaning forward).
   double torso_pitch = 0.0;
   /// Horizon margin of the pattern generator beyond the preview [frames].
@@ -108,10 +108,10 @@ std::optional<Error> validate(const EngineParameters& parameters);
 /// Flags of one engine frame (bit set = it happened).
 enum EngineFlag : std::uint32_t {
   kEngineOk = 0,
-  kEngineNotInitialized = 1u << 0,  ///< step() before initialize(): the command is all zeros
-  kEngineIkClamped = 1u << 1,       ///< at least one leg joint was clamped to its range
-  kEngineOutOfReach = 1u << 2,      ///< a foot target was beyond the leg's length
-  kEngineNonFinite = 1u << 3,       ///< a non-finite value appeared: last command kept
+  kEngineNotInitialized = 1u << 0,       ///< step() before initialize(): the command is all zeros
+  kEngineIkClamped = 1u << 1,            ///< at least one leg joint was clamped to its range
+  kEngineOutOfReach = 1u << 2,           ///< a foot target was beyond the leg's length
+  kEngineNonFinite = 1u << 3,            ///< a non-finite value appeared: last command kept
   kEngineModificationClamped = 1u << 4,  ///< the plan applied less than Algorithm 1 decided
   kEngineModificationRefused = 1u << 5,  ///< the plan refused a decided modification
   kEngineSwingReplanned = 1u << 6,       ///< the swing foot's landing point moved this frame
@@ -119,9 +119,9 @@ enum EngineFlag : std::uint32_t {
 
 /// One applied modification, as the plan carried it out.
 struct AppliedModification {
-  Modification decided;    ///< what Algorithm 1 decided (amount m = Ge(t0) e)
-  double applied = 0;      ///< what the plan applied (clamped to the kinematic limits) [m]
-  unsigned veto = 0;       ///< VetoReason bits that clamped or refused it
+  Modification decided;  ///< what Algorithm 1 decided (amount m = Ge(t0) e)
+  double applied = 0;    ///< what the plan applied (clamped to the kinematic limits) [m]
+  unsigned veto = 0;     ///< VetoReason bits that clamped or refused it
 };
 
 /// The engine's signals of one frame, for logging and for the caller's own checks (every
@@ -134,33 +134,34 @@ struct EngineSignals {
   Side support = Side::kLeft;      ///< support foot of frame k + 1
   Eigen::Vector3d commanded_speed = Eigen::Vector3d::Zero();  ///< after filter and limits
 
-  Eigen::Vector2d zmp_reference = Eigen::Vector2d::Zero();  ///< p_ref[k+1] (buffer), the target of zmp_command [m]
-  Eigen::Vector2d zmp_observed = Eigen::Vector2d::Zero();   ///< p of xh[k] [m]
-  Eigen::Vector2d zmp_command = Eigen::Vector2d::Zero();    ///< p of xh[k+1] [m]
-  Eigen::Vector2d zmp_rate = Eigen::Vector2d::Zero();       ///< u[k] of eq. (5) [m/s]
-  Eigen::Vector2d zmp_measured = Eigen::Vector2d::Zero();   ///< delay-compensated [m]
-  Eigen::Vector2d com_observed = Eigen::Vector2d::Zero();   ///< c of xh[k] [m]
+  Eigen::Vector2d zmp_reference =
+      Eigen::Vector2d::Zero();  ///< p_ref[k+1] (buffer), the target of zmp_command [m]
+  Eigen::Vector2d zmp_observed = Eigen::Vector2d::Zero();           ///< p of xh[k] [m]
+  Eigen::Vector2d zmp_command = Eigen::Vector2d::Zero();            ///< p of xh[k+1] [m]
+  Eigen::Vector2d zmp_rate = Eigen::Vector2d::Zero();               ///< u[k] of eq. (5) [m/s]
+  Eigen::Vector2d zmp_measured = Eigen::Vector2d::Zero();           ///< delay-compensated [m]
+  Eigen::Vector2d com_observed = Eigen::Vector2d::Zero();           ///< c of xh[k] [m]
   Eigen::Vector2d com_velocity_observed = Eigen::Vector2d::Zero();  ///< c' of xh[k] [m/s]
-  Eigen::Vector2d com_measured = Eigen::Vector2d::Zero();   ///< delay-compensated [m]
-  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();     ///< xh[k+1] c, and zc' [m]
-  std::array<Eigen::Vector3d, 2> observer_error{};          ///< e[k] per axis (x, y)
+  Eigen::Vector2d com_measured = Eigen::Vector2d::Zero();           ///< delay-compensated [m]
+  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();             ///< xh[k+1] c, and zc' [m]
+  std::array<Eigen::Vector3d, 2> observer_error{};                  ///< e[k] per axis (x, y)
   bool measurement_used = false;  ///< the observer was fed this frame (at least one channel)
 
   std::array<FootPose, kSideCount> foot{};  ///< commanded sole poses (planned, uncompensated)
   FootPose swing_target;                    ///< single support: the landing pose
   Eigen::Vector2d body_angle = Eigen::Vector2d::Zero();  ///< measured (roll, pitch) used [rad]
   Eigen::Vector2d landed_foot_angle = Eigen::Vector2d::Zero();  ///< phi_df [rad]
-  Eigen::Vector3d torso_position = Eigen::Vector3d::Zero();  ///< commanded torso origin [m]
-  double torso_yaw = 0;                                      ///< [rad]
-  Eigen::Vector3d com_in_torso = Eigen::Vector3d::Zero();    ///< ch_R of the command [m]
+  Eigen::Vector3d torso_position = Eigen::Vector3d::Zero();     ///< commanded torso origin [m]
+  double torso_yaw = 0;                                         ///< [rad]
+  Eigen::Vector3d com_in_torso = Eigen::Vector3d::Zero();       ///< ch_R of the command [m]
 
   std::array<AppliedModification, 2> modifications{};  ///< this frame's (count below)
   int modification_count = 0;
   std::int64_t modified_steps = 0;  ///< steps moved by >= modified_step_threshold since reset()
   std::array<std::uint8_t, kSideCount> clamped_joints{};  ///< LegIkResult::clamped per side
-  unsigned controller_status = kFrameOk;                   ///< FrameStatus bits
-  std::uint32_t sensor_flags = kSensorsOk;                 ///< SensorFlag bits
-  std::uint32_t flags = kEngineOk;                         ///< EngineFlag bits
+  unsigned controller_status = kFrameOk;                  ///< FrameStatus bits
+  std::uint32_t sensor_flags = kSensorsOk;                ///< SensorFlag bits
+  std::uint32_t flags = kEngineOk;                        ///< EngineFlag bits
 };
 
 /// The command of one frame: every joint, in rstep's joint order (Joint, kJointNames).

@@ -38,10 +38,10 @@ std::optional<Error> validate(const WalkOptions& options);
 /// One row of the log: the frame's signals and the plant's true state.
 struct WalkRow {
   EngineSignals signals;
-  Eigen::Vector2d com_true = Eigen::Vector2d::Zero();       ///< plant CoM [m]
+  Eigen::Vector2d com_true = Eigen::Vector2d::Zero();  ///< plant CoM [m]
   Eigen::Vector2d com_velocity_true = Eigen::Vector2d::Zero();
-  Eigen::Vector2d zmp_true = Eigen::Vector2d::Zero();       ///< plant ZMP [m]
-  double zmp_outside = 0;    ///< distance of the ZMP outside the support polygon [m]
+  Eigen::Vector2d zmp_true = Eigen::Vector2d::Zero();  ///< plant ZMP [m]
+  double zmp_outside = 0;  ///< distance of the ZMP outside the support polygon [m]
   double capture_outside = 0;
   bool fell = false;
   JointAngles joints{};
@@ -49,13 +49,13 @@ struct WalkRow {
 
 struct WalkSummary {
   bool fell = false;
-  double fall_time = -1;  ///< [s], < 0: no fall
+  double fall_time = -1;    ///< [s], < 0: no fall
   std::string fall_reason;  ///< "", "zmp_outside", "capture_point_outside"
   double duration = 0;      ///< simulated [s]
   int steps = 0;            ///< touchdowns
   std::int64_t modified_steps = 0;
-  double max_zmp_error = 0;   ///< max |p of xh[k+1] - p_ref[k+1]| before a fall [m]
-  double max_com_error = 0;   ///< max |observed CoM - true CoM| [m]
+  double max_zmp_error = 0;  ///< max |p of xh[k+1] - p_ref[k+1]| before a fall [m]
+  double max_com_error = 0;  ///< max |observed CoM - true CoM| [m]
   Eigen::Vector3d average_speed = Eigen::Vector3d::Zero();  ///< over the walking part, world
   int ik_clamped_frames = 0;
   int nonfinite_frames = 0;
