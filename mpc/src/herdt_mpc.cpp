@@ -125,8 +125,8 @@ PredictionMatrices predictionMatrices(int horizon, double t, double h_over_g) {
   m.pzu.setZero(n, n);
   for (int i = 1; i <= n; ++i) {
     const double it = i * t;
-    m.pvs.row(i - 1) << 0.0, 1.0, it;                       // Herdt eq. 5
-    m.pzs.row(i - 1) << 1.0, it, 0.5 * it * it - h_over_g;  // Herdt eq. 6
+    m.pvs.row(i - 1) << 0.0, 1.0, it;                       // M3
+    m.pzs.row(i - 1) << 1.0, it, 0.5 * it * it - h_over_g;  // M3
     for (int j = 1; j <= i; ++j) {
       const double k = i - j;
       m.pvu(i - 1, j - 1) = (1.0 + 2.0 * k) * t * t / 2.0;
@@ -137,7 +137,7 @@ PredictionMatrices predictionMatrices(int horizon, double t, double h_over_g) {
 }
 
 Eigen::Vector3d integrateJerk(const Eigen::Vector3d& s, double jerk, double dt) noexcept {
-  // Herdt eq. 2: the discrete triple integrator.
+  // M1: the discrete triple integrator.
   return {s(0) + dt * s(1) + dt * dt / 2 * s(2) + dt * dt * dt / 6 * jerk,
           s(1) + dt * s(2) + dt * dt / 2 * jerk, s(2) + dt * jerk};
 }
@@ -325,7 +325,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
     zmp_hi_.row(i) << off.x_max - m, off.y_max - m;
   }
 
-  // --- Hessian (Herdt eq. 13, identical for x and y): [Quu, Quf; Qfu, Qff].
+  // --- Hessian (M4, identical for x and y): [Quu, Quf; Qfu, Qff].
   auto h = qp_.hessian();
   auto hx = h.topLeftCorner(na, na);
   hx.topLeftCorner(n, n) = quu_;
@@ -388,7 +388,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
         g(n + j) -= p_.beta * (feet_[slot(ph - 1)](axis) + o);
       }
     }
-    // ZMP rows (Herdt eq. 16): lo <= z_i - sum_w w F - zc_i <= hi.
+    // ZMP rows (M5): lo <= z_i - sum_w w F - zc_i <= hi.
     auto a = qp_.ineqMatrix();
     auto b = qp_.ineqVector();
     for (int i = 0; i < n; ++i) {
@@ -407,7 +407,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
     }
   }
 
-  // --- Reachability rows (Herdt eq. 19) and the equalities of known feet (kFixed).
+  // --- Reachability rows (M6) and the equalities of known feet (kFixed).
   auto a = qp_.ineqMatrix();
   auto b = qp_.ineqVector();
   int eq = 0;

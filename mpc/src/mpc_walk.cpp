@@ -134,7 +134,7 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     std::array<Eigen::Vector2d, 9> hull;  // convexHull needs one more than the input
     const int vertices = sim::convexHull(corners, hull);
     plant.setSupportPolygon(std::span<const Eigen::Vector2d>(hull.data(), vertices));
-    // Integrate the plan over the period (Herdt eq. 2) and command its ZMP (eq. 3).
+    // Integrate the plan over the period (M1) and command its ZMP (M2).
     const Eigen::Vector2d jerk = mpc.jerkAt(t);
     const Eigen::Vector2d z0(sx(0) - h_over_g * sx(2), sy(0) - h_over_g * sy(2));
     sx = integrateJerk(sx, jerk.x(), dt);

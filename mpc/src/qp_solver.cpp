@@ -117,9 +117,9 @@ void QpSolver::computeStep() noexcept {
   const int q = iq_;
   auto d = d_.head(n);
   d.noalias() = j_.topLeftCorner(n, n).transpose() * np_.head(n);
-  // z = J2 d2: the primal step direction (GI eq. 4.5, z = H np in their notation)
+  // z = J2 d2: the primal step direction (GI step 2a: z = H np in their notation)
   z_.head(n).noalias() = j_.block(0, q, n, n - q) * d_.segment(q, n - q);
-  // r = R^-1 d1: minus the dual step direction (GI eq. 4.6)
+  // r = R^-1 d1: minus the dual step direction (GI step 2a: r = N* np)
   if (q > 0) {
     rr_.head(q) = d_.head(q);
     r_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(rr_.head(q));

@@ -1,26 +1,26 @@
 // Linear MPC with automatic footstep placement (Herdt, Perrin, Wieber et al., "Online walking
 // motion generation with automatic foot step placement", Advanced Robotics 24, 2010), the
 // baseline of the paper's timing comparison (section VI-B). docs/mpc.md states the formulation,
-// every parameter and what is simplified.
+// every parameter and what is simplified; M1-M6 are its equation tags.
 //
 // Per horizontal axis, the CoM state xh = (c, c', c'') [m, m/s, m/s^2] is driven by the jerk u
-// [m/s^3], held over each sampling period T (Herdt eq. 2), the ZMP is z = c - (h/g) c''
-// (eq. 3). Over the horizon of N samples (Herdt eqs. 4-6; i = 1..N, j <= i):
+// [m/s^3], held over each sampling period T (M1), the ZMP is z = c - (h/g) c''
+// (M2). Over the horizon of N samples (M3; i = 1..N, j <= i):
 //
 //     C' = Pvs xh + Pvu U,   Pvs row i = (0, 1, iT),            Pvu[i,j] = (1 + 2(i-j)) T^2/2
 //     Z  = Pzs xh + Pzu U,   Pzs row i = (1, iT, i^2T^2/2 - h/g),
 //                            Pzu[i,j] = (1 + 3(i-j) + 3(i-j)^2) T^3/6 - T h/g
 //
 // Decision variables: v = (Ux (N), Fx (nf), Uy (N), Fy (nf)), the jerks and the ankle positions
-// of the nf future support feet (world frame). Cost (Herdt eq. 13, one term per axis):
+// of the nf future support feet (world frame). Cost (M4, one term per axis):
 //
 //     alpha/2 |C' - C'ref|^2 + beta/2 |Z - Zc - S F|^2 + gamma/2 |U|^2
 //
 // with Zc the known support foot at each sample (0 where a future foot supports) and S the
 // N x nf selection of the future foot supporting each sample. Constraints: the ZMP at each
-// sample inside the support foot's rectangle minus a margin (4 rows per sample, Herdt eq. 16,
+// sample inside the support foot's rectangle minus a margin (4 rows per sample, M5,
 // yaw fixed to 0), and each future foot inside the reachable polygon of the foot before it
-// (one row per polygon edge, Herdt eq. 19); the next foot is frozen (not optimised) once it
+// (one row per polygon edge, M6); the next foot is frozen (not optimised) once it
 // lands within freeze_samples samples.
 //
 // Simplifications (docs/mpc.md): straight walking (all feet at yaw 0, so the polygons are
@@ -98,14 +98,14 @@ struct MpcParameters {
 /// The first refused parameter as "mpc.<name> = <value>: <allowed>".
 std::optional<Error> validate(const MpcParameters& parameters);
 
-/// Herdt eqs. 4-6 for one axis (see the file comment).
+/// M3 for one axis (see the file comment).
 struct PredictionMatrices {
   Eigen::MatrixXd pvs, pvu, pzs, pzu;
 };
 PredictionMatrices predictionMatrices(int horizon, double sampling_period, double height_over_g);
 
-/// One axis's CoM state (c, c', c'') after `duration` [s] of constant jerk [m/s^3] (Herdt
-/// eq. 2 with T = duration).
+/// One axis's CoM state (c, c', c'') after `duration` [s] of constant jerk [m/s^3] (M1 with
+/// T = duration).
 Eigen::Vector3d integrateJerk(const Eigen::Vector3d& state, double jerk, double duration) noexcept;
 
 /// An axis-aligned rectangle in the world frame [m].

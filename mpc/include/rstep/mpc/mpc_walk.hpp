@@ -5,7 +5,7 @@
 //   1. re-solves the MPC when a solve is due (every solve_period): the CoM state (c, c', c'')
 //      per axis is taken from the plant (true position and velocity, c'' = g/h (c - z) with z
 //      the ZMP commanded last, so that the ZMP stays continuous);
-//   2. integrates the MPC's jerk plan over dt (Herdt eq. 2) from that state and commands the
+//   2. integrates the MPC's jerk plan over dt (M1) from that state and commands the
 //      plant with the ZMP z = c - (h/g) c'' linear from the start to the end of the period;
 //   3. gives the plant the support region of the MPC's step timeline for its fall test.
 // A push changes the plant's state, the next solve sees it and moves the footsteps.
