@@ -7,6 +7,7 @@ endif()
 rstep_test(test_mujoco
   test_mujoco_model.cpp
   test_mujoco_simulation.cpp
+  test_mujoco_engine.cpp
 )
 target_link_libraries(test_mujoco PRIVATE rstep::mujoco rstep::config mujoco::mujoco)
 target_compile_definitions(test_mujoco PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -119,8 +119,9 @@ TEST(MujocoSimulation, SensorsAreDelayedByWholeFrames) {
     a.step(command);
     b.step(command);
     frames.push_back(a.sensors());
+    // Before 3 frames exist: the reset state, timestamped as if it had stood still before 0.
     const SensorFrame& expected = frames[static_cast<std::size_t>(std::max(0, i - 3))];
-    EXPECT_EQ(b.sensors().timestamp, expected.timestamp) << "frame " << i;
+    EXPECT_NEAR(b.sensors().timestamp, 0.01 * (i - 3), 1e-12) << "frame " << i;
     EXPECT_EQ(b.sensors().joint_angles, expected.joint_angles) << "frame " << i;
   }
 }

@@ -11,13 +11,6 @@
 #include "mujoco_test_support.hpp"
 #include "rstep/mujoco/video.hpp"
 
-// Mesa and the X libraries keep allocations until exit; LeakSanitizer (CI's ASan build) is
-// told not to report them. Unused without sanitizers.
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libGL\nleak:libGLX\nleak:libEGL\nleak:libgallium\nleak:libLLVM\nleak:swrast\n"
-         "leak:libX11\nleak:libxcb\nleak:libglfw\nleak:libdrm\nleak:libglapi\nleak:dri\n";
-}
-
 namespace rstep::test {
 namespace {
 
@@ -53,7 +46,14 @@ TEST(MujocoVideo, RendersAFewFramesIntoAnMp4) {
         std::system("command -v xvfb-run >/dev/null 2>&1") != 0) {
       GTEST_SKIP() << "no X display and no xvfb-run";
     }
-    const std::string command = "RSTEP_UNDER_XVFB=1 xvfb-run -a " + selfPath() +
+    // Mesa's driver, loaded and unloaded by the OpenGL context, leaves allocations that
+    // LeakSanitizer (CI's ASan build) reports from an "<unknown module>": no leak check in
+    // the rendering child (the rest of ASan stays on; the parent process is still checked).
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    const std::string asan_options =
+        std::string(asan != nullptr ? asan : "") + (asan != nullptr ? ":" : "") + "detect_leaks=0";
+    const std::string command = "RSTEP_UNDER_XVFB=1 ASAN_OPTIONS=" + asan_options +
+                                " xvfb-run -a " + selfPath() +
                                 " --gtest_filter=MujocoVideo.RendersAFewFramesIntoAnMp4";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
     return;

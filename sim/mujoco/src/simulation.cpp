@@ -290,7 +290,15 @@ void NaoSimulation::reset(const JointAngles& joint_angles) {
   rng_.seed(options_.seed);
   history_next_ = 0;
   history_count_ = 0;
-  record(measure());
+  // The robot has stood still in this state before time 0: the frames of the delay line are
+  // this one, timestamped -delay_frames * period, ..., 0 (timestamps keep increasing).
+  const SensorFrame now = measure();
+  const double period = static_cast<double>(substeps_) * m->opt.timestep;
+  for (int k = options_.delay_frames; k >= 0; --k) {
+    SensorFrame past = now;
+    past.timestamp = -static_cast<double>(k) * period;
+    record(past);
+  }
 }
 
 void NaoSimulation::record(const SensorFrame& frame) {

@@ -115,7 +115,9 @@ class NaoSimulation {
   /// hands ignored; clamped to the joint ranges).
   void step(const JointAngles& command);
 
-  /// The sensors, delay_frames periods old (the oldest frame until that many exist).
+  /// The sensors, delay_frames periods old. Before time delay_frames * period they are those
+  /// of reset() (the robot stood still before time 0), timestamped from -delay_frames *
+  /// period, so timestamps always increase by one period per step.
   [[nodiscard]] const SensorFrame& sensors() const noexcept;
 
   // --- Ground truth (world frame) -------------------------------------------------------------
