@@ -2,7 +2,6 @@
 // request, with pushes; log.csv, plots and summary.json (docs/commands.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -159,10 +158,7 @@ Command addWalkCommand(CLI::App& parent) {
         auto robot = config::loadRobotDescription(robot_file);
         if (!robot) return fail(*app, robot.error(), kExitUsage);
 
-        EngineParameters ep;
-        if (const char* ro = std::getenv("RSTEP_RO")) ep.preview.ro(1, 1) = std::atof(ro);
-        if (const char* t = std::getenv("RSTEP_TR")) ep.walking.zmp_y_transfer = std::atof(t);
-        auto result = ex::runLipmWalk(*robot, ep, options);
+        auto result = ex::runLipmWalk(*robot, EngineParameters{}, options);
         if (!result) return fail(*app, result.error(), kExitUsage);
         auto outputs = ex::writeWalkOutputs(*result, o->out, findGnuplotOrWarn());
         if (!outputs) return fail(*app, outputs.error(), kExitFailure);

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -27,6 +28,81 @@ FootPose footOnGround(const Pose2& pose) noexcept {
   foot.position_world = {pose.x, pose.y, 0.0};
   foot.yaw_world = pose.yaw;
   return foot;
+}
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// The soles on the ground at a stance (both in double support and standing), their corners in
+/// the world frame, as a convex polygon (counter-clockwise). Returns the vertex count.
+int supportPolygon(const std::array<FootPose, kSideCount>& foot, Phase phase, Side support,
+                   const FootOutline& o, std::array<Eigen::Vector2d, 9>& hull) noexcept {
+  std::array<Eigen::Vector2d, 8> points{};
+  int n = 0;
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    if (phase == Phase::kSingleSupport && side != support) continue;
+    const double s = sign(side);
+    const double c = std::cos(foot[index(side)].yaw_world);
+    const double sn = std::sin(foot[index(side)].yaw_world);
+    const std::array<Eigen::Vector2d, 4> local{
+        Eigen::Vector2d{o.front, s * o.outer}, Eigen::Vector2d{o.front, -s * o.inner},
+        Eigen::Vector2d{-o.back, -s * o.inner}, Eigen::Vector2d{-o.back, s * o.outer}};
+    for (const Eigen::Vector2d& l : local) {
+      points[static_cast<std::size_t>(n++)] =
+          foot[index(side)].position_world.head<2>() +
+          Eigen::Vector2d{c * l.x() - sn * l.y(), sn * l.x() + c * l.y()};
+    }
+  }
+  std::sort(points.begin(), points.begin() + n,
+            [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+              return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+            });
+  int k = 0;  // Andrew's monotone chain
+  for (int i = 0; i < n; ++i) {
+    while (k >= 2 &&
+           cross(hull[static_cast<std::size_t>(k - 1)] - hull[static_cast<std::size_t>(k - 2)],
+                 points[static_cast<std::size_t>(i)] - hull[static_cast<std::size_t>(k - 2)]) <= 0)
+      --k;
+    hull[static_cast<std::size_t>(k++)] = points[static_cast<std::size_t>(i)];
+  }
+  const int lower = k + 1;
+  for (int i = n - 2; i >= 0; --i) {
+    while (k >= lower &&
+           cross(hull[static_cast<std::size_t>(k - 1)] - hull[static_cast<std::size_t>(k - 2)],
+                 points[static_cast<std::size_t>(i)] - hull[static_cast<std::size_t>(k - 2)]) <= 0)
+      --k;
+    hull[static_cast<std::size_t>(k++)] = points[static_cast<std::size_t>(i)];
+  }
+  return k > 1 ? k - 1 : k;
+}
+
+/// The nearest point of a convex counter-clockwise polygon (the point itself if inside).
+Eigen::Vector2d projectInto(const std::array<Eigen::Vector2d, 9>& hull, int n,
+                            const Eigen::Vector2d& p, bool& moved) noexcept {
+  moved = false;
+  if (n < 3) return p;
+  bool inside = true;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = hull[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d& b = hull[static_cast<std::size_t>((i + 1) % n)];
+    if (cross(b - a, p - a) < 0) inside = false;
+  }
+  if (inside) return p;
+  Eigen::Vector2d best = p;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = hull[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d ab = hull[static_cast<std::size_t>((i + 1) % n)] - a;
+    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+    const Eigen::Vector2d q = a + t * ab;
+    if ((p - q).squaredNorm() < best_distance) {
+      best_distance = (p - q).squaredNorm();
+      best = q;
+    }
+  }
+  moved = true;
+  return best;
 }
 
 Error rangeError(const std::string& name, double value, const std::string& allowed) {
@@ -139,7 +215,7 @@ struct WalkingEngine::Impl {
                  JointAngles& angles) const noexcept;
   [[nodiscard]] bool ikVeto(const Footstep& landing, const Footstep& support, int axis,
                             double amount) const noexcept;
-  void addIkVetoes(int count) noexcept;
+  void setVetoes(int count, const std::array<AxisMeasurement, 2>* measurement) noexcept;
   void applyDecision() noexcept;
   void countModified(std::int64_t id, int axis, double amount) noexcept;
 };
@@ -362,24 +438,39 @@ bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& suppor
   return !legs.legs[0].reachable() || !legs.legs[1].reachable();
 }
 
-void WalkingEngine::Impl::addIkVetoes(int count) noexcept {
+void WalkingEngine::Impl::setVetoes(int count,
+                                    const std::array<AxisMeasurement, 2>* measurement) noexcept {
+  // Algorithm 1 will offer step k the amount m = Ge(t0) e (26), with e = L (y - Cm xh[k]) (8)
+  // of this frame, which is known before the controller runs: the vetoes ask the plan (and the
+  // inverse kinematics) about exactly that signed amount, so a step that can move only one way
+  // (e.g. outward, at the minimum lateral distance) is vetoed only when m points the other way.
+  const PreviewGains& gains = controller.gains();
+  std::array<Eigen::Vector3d, 2> e{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  if (measurement != nullptr) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const Eigen::Vector3d& xh = controller.axis(axis).observedState();
+      const AxisMeasurement& y = (*measurement)[static_cast<std::size_t>(axis)];
+      const Eigen::Vector2d innovation{y.com - xh(0), y.zmp - xh(2)};
+      e[static_cast<std::size_t>(axis)] = gains.l * innovation;
+    }
+  }
   const int kmax = std::min(count, parameters.modifier.kmax);
-  const double margin = parameters.walking.veto_margin;
+  const int preview = gains.parameters.preview;
   for (int k = 0; k < kmax; ++k) {
     PlannedStep& s = planned[static_cast<std::size_t>(k)];
     const int i = plan.indexOf(s.id);
     if (i <= 0) continue;
+    const std::int64_t t0 = s.begin_frame - frame;
+    if (t0 < 2 || t0 > preview + 1) continue;
     const Footstep& landing = plan.step(i);
     const Footstep& support = plan.step(i - 1);
     for (int axis = 0; axis < 2; ++axis) {
-      bool& veto = s.veto[static_cast<std::size_t>(axis)];
-      if (veto) continue;
-      const double probe = last_amount(axis);
-      if (probe != 0) {
-        veto = ikVeto(landing, support, axis, probe);
-      } else {
-        veto = ikVeto(landing, support, axis, margin) && ikVeto(landing, support, axis, -margin);
-      }
+      const double amount = gains.ge_table.row(static_cast<Eigen::Index>(t0 - 2))
+                                .dot(e[static_cast<std::size_t>(axis)]);
+      if (amount == 0 || !std::isfinite(amount)) continue;  // keep the plan's own veto
+      bool veto = plan.vetoFor(s.id, axis, amount) != kVetoNone;
+      if (!veto && parameters.ik_veto) veto = ikVeto(landing, support, axis, amount);
+      s.veto[static_cast<std::size_t>(axis)] = veto;
     }
   }
 }
@@ -457,7 +548,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
 
   // 4. Algorithm 1's inputs with vetoes, 5. controller and observer, modifications.
   const int count = plan.plannedSteps(planned, last_amount);
-  if (p.ik_veto && p.modifier.enabled) addIkVetoes(count);
+  if (p.modifier.enabled) setVetoes(count, use_measurement ? &measurement : nullptr);
   controller.step(use_measurement ? &measurement : nullptr,
                   std::span<const PlannedStep>(planned.data(), static_cast<std::size_t>(count)),
                   controller_frame);
@@ -492,6 +583,28 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     foot[index(swing_side)].yaw_world = sample.yaw_world;
   } else {
     swing_step_id = -1;
+  }
+
+  // The ZMP cannot leave the support polygon: where the controller asks for more, the real ZMP
+  // stops at the edge (the feet would tip). The observer's ZMP is held there too, so that its
+  // model does not wind up on a ZMP that no measurement can confirm (an rstep addition to the
+  // paper; saturate_observed_zmp).
+  if (p.saturate_observed_zmp) {
+    std::array<Eigen::Vector2d, 9> hull{};
+    const int n = supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull);
+    const Eigen::Vector2d zmp_next{controller_frame.axes[0].next(2),
+                                   controller_frame.axes[1].next(2)};
+    bool moved = false;
+    const Eigen::Vector2d held = projectInto(hull, n, zmp_next, moved);
+    if (moved) {
+      for (int axis = 0; axis < 2; ++axis) {
+        Eigen::Vector3d xh = controller.axis(axis).observedState();
+        xh(2) = held(axis);
+        controller.axis(axis).setObservedState(xh);
+        controller_frame.axes[static_cast<std::size_t>(axis)].next(2) = held(axis);
+      }
+      signals.flags |= kEngineZmpSaturated;
+    }
   }
 
   // 7. Orientation controller.

@@ -83,6 +83,46 @@ INSTANTIATE_TEST_SUITE_P(
                       SpeedCase{"in_place", {0.0, 0.0, 0.0}}),
     [](const ::testing::TestParamInfo<SpeedCase>& info) { return std::string(info.param.name); });
 
+struct PushCase {
+  const char* name;
+  double time;
+  Eigen::Vector2d force;  // [N] for 0.1 s
+};
+
+class EnginePush : public ::testing::TestWithParam<PushCase> {};
+
+TEST_P(EnginePush, FallsWithoutReactiveSteppingAndIsSurvivedWithIt) {
+  // Walking at 0.1 m/s on the LIPM robot (ZMP saturating at the feet, fall = capture point
+  // outside the support polygon for 0.3 s): the same push, once without and once with
+  // Algorithm 1.
+  const PushCase& c = GetParam();
+  WalkOptions options;
+  options.duration = 8.0;
+  options.pushes = {sim::Push{sim::PushKind::kForce, c.time, c.force, 0.1}};
+  options.reactive = false;
+  auto without = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  options.reactive = true;
+  auto with = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  ASSERT_TRUE(without && with);
+  EXPECT_TRUE(without->summary.fell);
+  EXPECT_GT(without->summary.fall_time, c.time);
+  EXPECT_FALSE(with->summary.fell) << "fell at " << with->summary.fall_time;
+  EXPECT_GE(with->summary.modified_steps, 1);
+  EXPECT_EQ(without->summary.modified_steps, 0);
+  // A few steps absorb the push; the walk goes on at the requested speed.
+  EXPECT_LE(with->summary.modified_steps, 5);
+  EXPECT_NEAR(with->summary.average_speed.x(), 0.1, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(Pushes, EnginePush,
+                         ::testing::Values(PushCase{"backward_0_8Ns", 3.0, {-8.0, 0.0}},
+                                           PushCase{"forward_1_0Ns", 3.0, {10.0, 0.0}},
+                                           PushCase{"left_0_8Ns", 3.0, {0.0, 8.0}},
+                                           PushCase{"right_0_6Ns", 3.2, {0.0, -6.0}}),
+                         [](const ::testing::TestParamInfo<PushCase>& info) {
+                           return std::string(info.param.name);
+                         });
+
 TEST(WalkingEngine, StopsAndStandsWithFeetTogether) {
   const WalkResult r = walk({0.1, 0.0, 0.0}, 6.0, 3.0);
   ASSERT_FALSE(r.summary.fell);

@@ -52,6 +52,10 @@ class AxisController {
   /// Runs frame k. `measurement` may be null (open loop). Never allocates or throws.
   unsigned step(const AxisMeasurement* measurement, AxisFrame& out) noexcept;
 
+  /// Replaces the observed state xh of the next frame (keeps v, the buffer and the frame), e.g.
+  /// to hold the observed ZMP inside the support polygon when the real one saturates there.
+  void setObservedState(const Eigen::Vector3d& state) noexcept { xh_ = state; }
+
   [[nodiscard]] bool previewReady() const noexcept;
   [[nodiscard]] std::int64_t frame() const noexcept { return frame_; }
   [[nodiscard]] const Eigen::Vector3d& observedState() const noexcept { return xh_; }

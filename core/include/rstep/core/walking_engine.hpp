@@ -71,7 +71,12 @@ struct EngineParameters {
   /// Controller and observer (dt must equal walking's). The engine's default discretisation is
   /// the exact one: on a physical LIPM the Euler step (4) leaves a steady observer error that
   /// Algorithm 1 would turn into a drift of every footstep (docs/walking.md).
-  PreviewParameters preview{.discretization = LipmDiscretization::kExact};
+  /// The observer's weight on the CoM velocity (unmeasured) is 1000 instead of the published
+  /// example's 1: its slowest mode becomes 0.717 per frame instead of 0.989 (0.9 s), so that a
+  /// push shows in e at once and Algorithm 1 moves the next step instead of drifting over
+  /// seconds of slowly decaying errors (docs/engine.md).
+  PreviewParameters preview{.ql = Eigen::Vector3d(1.0, 1000.0, 1.0).asDiagonal(),
+                            .discretization = LipmDiscretization::kExact};
   StepModifierParameters modifier;    ///< Algorithm 1 (modifier.enabled: reactive stepping)
   WalkingParameters walking;          ///< pattern and ZMP generator; foot outline from the robot
   SwingParameters swing;              ///< swing foot shape
@@ -83,6 +88,9 @@ struct EngineParameters {
   /// only predicts (the paper's "without observer" configuration; also no step modification,
   /// since e = 0).
   bool observer_feedback = true;
+  /// Hold the observer's ZMP inside the support polygon of the next frame (the real ZMP cannot
+  /// leave it; without this the observer winds up when the controller asks for more).
+  bool saturate_observed_zmp = true;
   /// Apply the orientation controller (section V-C). false: feet planned as if upright.
   bool orientation_control = true;
   /// Veto step modifications whose landing pose the inverse kinematics cannot reach (joint
@@ -115,6 +123,7 @@ enum EngineFlag : std::uint32_t {
   kEngineModificationClamped = 1u << 4,  ///< the plan applied less than Algorithm 1 decided
   kEngineModificationRefused = 1u << 5,  ///< the plan refused a decided modification
   kEngineSwingReplanned = 1u << 6,       ///< the swing foot's landing point moved this frame
+  kEngineZmpSaturated = 1u << 7,  ///< the observed ZMP was held at the support polygon's edge
 };
 
 /// One applied modification, as the plan carried it out.
