@@ -25,6 +25,8 @@ constexpr double kPendulumOverlap = 0.01;  // [m]
 constexpr int kMaxPushes = 64;
 /// The pendulum is caught this long after its last contact with the robot [s].
 constexpr double kPendulumCatchDelay = 0.05;
+/// ... and at the latest this long after its first contact [s].
+constexpr double kPendulumMaxContact = 0.2;
 
 std::optional<Error> checkPush(const Push& p, const std::string& name) {
   if (auto e = checkRange(name + ".start", p.start, 0, 1e6, false, "s")) return e;
@@ -407,8 +409,10 @@ void NaoSimulation::updatePendulum(double t) {
       }
       pendulum_report_.impulse_on_robot = pendulum_impulse_.norm();
       // Caught (and parked where it was released, as the experimenter does) once it has left
-      // the robot for kPendulumCatchDelay, so that it hits only once.
-      if (pendulum_report_.hit_time && t - pendulum_last_contact_ > kPendulumCatchDelay) {
+      // the robot for kPendulumCatchDelay, so that it hits only once; or kPendulumMaxContact
+      // after the hit, so that a slow bob cannot lean on the robot.
+      if (pendulum_report_.hit_time && (t - pendulum_last_contact_ > kPendulumCatchDelay ||
+                                        t - *pendulum_report_.hit_time > kPendulumMaxContact)) {
         pendulum_hold_angle_ = pendulum_release_angle_;
         pendulum_state_ = PendulumState::kCaught;
       }
