@@ -6,7 +6,9 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "rstep/config/robot_loader.hpp"
 #include "rstep/experiments/lipm_example_output.hpp"
+#include "rstep/experiments/walk.hpp"
 
 namespace rstep::app {
 namespace {
@@ -113,7 +115,7 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
 // Runs every stage, writing into `dir`; returns the exit code.
 int runDemo(const CLI::App& app, const fs::path& dir) {
   const std::optional<fs::path> reference = findPublishedReference();
-  const int count = 4;
+  const int count = 5;
   const auto gnuplot = findGnuplotOrWarn();
   ex::MarkdownReport md;
   md.heading(1, "rstep demo")
@@ -170,7 +172,48 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     md.heading(2, "LIPM example, published reference").paragraph("Skipped: " + why + ".");
   }
 
-  stage(4, count, "report");
+  // The walking engine on the LIPM robot: one push, once without and once with Algorithm 1.
+  stage(4, count,
+        "walking engine on the LIPM robot: a 0.8 Ns push backwards, without and with "
+        "reactive stepping");
+  {
+    auto robot = config::loadRobotDescription(defaultRobotFile());
+    if (!robot) return fail(app, robot.error(), kExitUsage);
+    md.heading(2, "Walking engine on the LIPM robot: a push with and without reactive stepping")
+        .paragraph(
+            "`rstep walk --plant lipm --speed 0.1,0,0 --duration 8 --push 3:-8,0 [--no-reactive]`: "
+            "the whole engine (pattern and ZMP generators, controller and observer, Algorithm 1, "
+            "swing leg, orientation controller, coordinate conversion, inverse kinematics) in "
+            "closed loop with the 3D-LIPM robot, whose ZMP saturates at its feet; a force of -8 N "
+            "on the body for 0.1 s at t = 3 s. A fall is the capture point outside the support "
+            "polygon for 0.3 s (docs/engine.md).");
+    std::vector<std::vector<std::string>> rows;
+    for (bool reactive : {false, true}) {
+      ex::WalkOptions options;
+      options.duration = 8.0;
+      options.pushes = {sim::Push{sim::PushKind::kForce, 3.0, {-8.0, 0.0}, 0.1}};
+      options.reactive = reactive;
+      auto result = ex::runLipmWalk(*robot, EngineParameters{}, options);
+      if (!result) return fail(app, result.error(), kExitFailure);
+      const std::string subdir = reactive ? "walk-reactive" : "walk-no-reactive";
+      auto outputs = ex::writeWalkOutputs(*result, dir / subdir, gnuplot);
+      if (!outputs) return fail(app, outputs.error(), kExitFailure);
+      const ex::WalkSummary& w = result->summary;
+      rows.push_back({reactive ? "reactive stepping" : "no reactive stepping",
+                      w.fell ? "yes, at " + number(w.fall_time, 3) + " s" : "no",
+                      std::to_string(w.steps), std::to_string(w.modified_steps),
+                      number(w.max_zmp_error, 3),
+                      "[" + subdir + "/summary.json](" + subdir + "/summary.json)"});
+      for (const char* plot : {"top", "x"}) {
+        const std::string link = subdir + "/" + plot + ".png";
+        if (outputs->plots_rendered) md.image(std::string(rows.back()[0]) + ": " + plot, link);
+      }
+    }
+    md.table({"configuration", "fell", "steps", "modified steps", "max |p - p_ref| [m]", "data"},
+             rows);
+  }
+
+  stage(5, count, "report");
   const fs::path report = dir / "report.md";
   if (auto e = ex::writeTextFile(report, md.text())) return fail(app, *e, kExitFailure);
   std::printf("report: %s\n", report.c_str());
