@@ -13,7 +13,8 @@
 // contact forces reduced to its normal force and centre of pressure, shared among the four FSRs
 // by bilinear weights over their quadrilateral, so the FSRs' CoP equals the contact CoP (a CoP
 // outside the quadrilateral reads on its border, as real FSRs would). Gaussian noise (seeded
-// std::mt19937_64, a fixed number of draws per frame) is added before quantisation.
+// std::mt19937_64, a fixed number of draws per frame) is added to every channel (to the
+// encoders before quantisation).
 //
 // Fall criterion: the torso's z axis tilts more than fall_tilt from the vertical, or a robot
 // geom other than a sole touches the floor or the beam. The first such physics step's time is
@@ -106,9 +107,9 @@ class NaoSimulation {
   ~NaoSimulation();
 
   /// Time 0; the robot at `joint_angles` (RHipYawPitch := LHipYawPitch; clamped to the ranges),
-  /// at rest, standing with the lower sole on the floor, the soles' orientation flat if they
-  /// are parallel (the upper sole's average orientation otherwise), the soles' midpoint above
-  /// the world origin, the soles' yaw 0. Servo targets = joint_angles. Noise restarts from seed.
+  /// at rest, the lower sole flat on the floor with yaw 0 (both soles, if they are parallel),
+  /// the soles' midpoint above the world origin. Servo targets = joint_angles. Noise restarts
+  /// from the seed; the delay line holds this state (see sensors()).
   void reset(const JointAngles& joint_angles);
 
   /// One control period with the command (RHipYawPitch ignored: LHipYawPitch drives both;
