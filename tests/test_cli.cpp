@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -410,10 +411,18 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   const Outcome r = rstep("demo --out " + quote(dir.path()), kNoGnuplot);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("report.md"), std::string::npos) << r.out;
-  for (const char* stage : {"[1/4] gains", "[2/4]", "[3/4]", "[4/4] report"}) {
-    EXPECT_NE(r.err.find(stage), std::string::npos) << stage << "\n" << r.err;
-  }
   const std::string report = readFile(dir / "report.md");
+  // Progress: "[i/n] what" for every stage, the report last.
+  for (const char* stage :
+       {R"(\[1/\d+\] gains)", R"(\[2/\d+\] LIPM example)",
+        R"(\[\d+/\d+\] walking engine on the LIPM robot)", R"(\[(\d+)/\1\] report)"}) {
+    EXPECT_TRUE(std::regex_search(r.err, std::regex(stage))) << stage << "\n" << r.err;
+  }
+  // The walking engine's push, without and with reactive stepping.
+  EXPECT_TRUE(fs::exists(dir / "walk-no-reactive" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "walk-reactive" / "log.csv"));
+  EXPECT_NE(report.find("| no reactive stepping | yes, at"), std::string::npos) << report;
+  EXPECT_NE(report.find("| reactive stepping | no |"), std::string::npos) << report;
   EXPECT_NE(report.find("| Gi |"), std::string::npos);
   EXPECT_NE(report.find("sum of Gd"), std::string::npos);
   EXPECT_NE(report.find("spectral radius"), std::string::npos);
@@ -425,6 +434,56 @@ TEST(CliDemo, WritesTheReportWithProgress) {
     EXPECT_TRUE(fs::exists(dir / "lipm-published" / "summary.json"));
     EXPECT_NE(report.find("Every figure agrees with the published one"), std::string::npos)
         << report;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// rstep walk
+
+TEST(CliWalk, WritesLogSummaryAndPlots) {
+  TempDir dir;
+  const fs::path out = dir.path() / "walk";
+  const Outcome r =
+      rstep("walk --plant lipm --speed 0.1,0,0 --duration 6 --push 3:-8,0 --out " + quote(out),
+            kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string summary = readFile(out / "summary.json");
+  for (const char* key : {"\"fell\": false", "\"fall_time\": null", "\"duration\":", "\"steps\":",
+                          "\"modified_steps\":", "\"max_zmp_error\":"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  const std::string log = readFile(out / "log.csv");
+  EXPECT_EQ(log.rfind("time,frame,", 0), 0u);
+  EXPECT_NE(log.find("zmp_ref_x"), std::string::npos);
+  EXPECT_NE(log.find("q_LKneePitch"), std::string::npos);
+  EXPECT_EQ(lines(log).size(), 601u);  // header + 600 frames
+  EXPECT_TRUE(fs::exists(out / "top.gp"));
+
+  const Outcome n = rstep(
+      "walk --duration 6 --push 3:-8,0 --no-reactive --out " + quote(dir.path() / "n"), kNoGnuplot);
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  EXPECT_NE(readFile(dir.path() / "n" / "summary.json").find("\"fell\": true"), std::string::npos);
+}
+
+TEST(CliWalk, BadArgumentsExitTwoAndWriteNothing) {
+  TempDir dir;
+  const fs::path out = dir.path() / "walk";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--speed 0.1,0", "--speed"},
+      {"--speed a,b,c", "--speed"},
+      {"--duration -1", "--duration"},
+      {"--push 3", "--push"},
+      {"--push 3:1", "--push force"},
+      {"--push 3:1,2:-1", "duration"},
+      {"--push 99:1,2 --duration 5", "--push[0].time"},
+      {"--plant moon", "--plant"},
+      {"--robot /nonexistent.yaml", "nonexistent"},
+      {"--delay 99", "--delay"}};
+  for (const auto& [args, named] : cases) {
+    const Outcome r = rstep("walk " + args + " --out " + quote(out));
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
   }
 }
 
