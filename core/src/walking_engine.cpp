@@ -186,6 +186,11 @@ struct WalkingEngine::Impl {
   std::int64_t next_reference_frame = 1;                  // next p_ref sample to push
   std::int64_t swing_step_id = -1;                        // entry whose swing `swing` carries out
   Eigen::Vector2d last_amount = Eigen::Vector2d::Zero();  // probe for the vetoes
+  // Delayed measurements: the observer corrections of the last d frames (per axis, newest at
+  // corrections_next - 1) and A0^-i, i = 1..d (see step 3).
+  std::array<std::array<Eigen::Vector3d, SensorParameters::kMaxDelay>, 2> corrections{};
+  int corrections_next = 0;
+  std::array<Eigen::Matrix3d, SensorParameters::kMaxDelay + 1> a0_inverse_powers{};
   struct StepSum {
     std::int64_t id = -1;
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -306,6 +311,15 @@ JointAngles WalkingEngine::standingPose() const noexcept {
 void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
   const EngineParameters& p = parameters;
   frame = 0;
+  for (auto& axis : corrections) axis.fill(Eigen::Vector3d::Zero());
+  corrections_next = 0;
+  {
+    const Eigen::Matrix3d a0_inverse = controller.gains().model.a0.inverse();
+    a0_inverse_powers[0].setIdentity();
+    for (std::size_t i = 1; i < a0_inverse_powers.size(); ++i) {
+      a0_inverse_powers[i] = a0_inverse * a0_inverse_powers[i - 1];
+    }
+  }
   swing_step_id = -1;
   last_amount.setZero();
   modified.fill(StepSum{});
@@ -541,9 +555,27 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   if (measured.has(kZmpPartial)) measured.zmp_valid = false;
   std::array<AxisMeasurement, 2> measurement{};
   const bool use_measurement = p.observer_feedback && (measured.com_valid || measured.zmp_valid);
+  const int d = p.sensors.delay_frames;
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Vector3d& xh = controller.axis(axis).observedState();
-    measurement[static_cast<std::size_t>(axis)] = measured.axisMeasurement(axis, xh(0), xh(2));
+    AxisMeasurement& y = measurement[static_cast<std::size_t>(axis)];
+    y = measured.axisMeasurement(axis, xh(0), xh(2));
+    // The sensors describe frame k - d; the processor compared them with the estimate that
+    // frame had then (y = Cm xh[k] + y_raw[k-d] - Cm xh[k-d]). The corrections applied since
+    // (e of frames k-d .. k-1) already contain part of what y_raw shows: compare with the
+    // corrected estimate of frame k-d instead, xh[k-d] + sum_j A0^-(j+1-k+d) e_j, or every
+    // correction is counted d + 1 times and the delayed loop oscillates.
+    if (d > 0) {
+      Eigen::Vector3d since = Eigen::Vector3d::Zero();
+      for (int i = 1; i <= d; ++i) {  // e_{k-i} moved xh[k-i+1]: back to k-d is d - i + 1 steps
+        const int slot =
+            (corrections_next - i + 2 * SensorParameters::kMaxDelay) % SensorParameters::kMaxDelay;
+        since += a0_inverse_powers[static_cast<std::size_t>(d - i + 1)] *
+                 corrections[static_cast<std::size_t>(axis)][static_cast<std::size_t>(slot)];
+      }
+      if (measured.com_valid) y.com -= since(0);
+      if (measured.zmp_valid) y.zmp -= since(2);
+    }
   }
 
   // 4. Algorithm 1's inputs with vetoes, 5. controller and observer, modifications.
@@ -589,6 +621,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   // stops at the edge (the feet would tip). The observer's ZMP is held there too, so that its
   // model does not wind up on a ZMP that no measurement can confirm (an rstep addition to the
   // paper; saturate_observed_zmp).
+  Eigen::Vector2d hold = Eigen::Vector2d::Zero();
   if (p.saturate_observed_zmp) {
     std::array<Eigen::Vector2d, 9> hull{};
     const int n = supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull);
@@ -605,7 +638,16 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
       }
       signals.flags |= kEngineZmpSaturated;
     }
+    for (int axis = 0; axis < 2; ++axis) hold(axis) = held(axis) - zmp_next(axis);
   }
+  // This frame's corrections of the estimate: the observer's e and the ZMP hold.
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::Vector3d correction = controller_frame.axes[static_cast<std::size_t>(axis)].error;
+    correction(2) += hold(axis);
+    corrections[static_cast<std::size_t>(axis)][static_cast<std::size_t>(corrections_next)] =
+        correction;
+  }
+  corrections_next = (corrections_next + 1) % SensorParameters::kMaxDelay;
 
   // 7. Orientation controller.
   const Side support = stance.support;

@@ -123,6 +123,22 @@ INSTANTIATE_TEST_SUITE_P(Pushes, EnginePush,
                            return std::string(info.param.name);
                          });
 
+TEST(WalkingEngine, CompensatesASensorDelayOfThreeFrames) {
+  // The LIPM robot's sensors describe the robot 3 frames ago (the Nao's delay); the engine
+  // compares them with its corrected estimate of that frame (docs/engine.md).
+  for (int delay : {1, 3}) {
+    WalkOptions options;
+    options.duration = 8.0;
+    options.delay_frames = delay;
+    auto r = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+    ASSERT_TRUE(r);
+    EXPECT_FALSE(r->summary.fell) << "delay " << delay << ": fell at " << r->summary.fall_time;
+    EXPECT_EQ(r->summary.modified_steps, 0) << delay;
+    EXPECT_NEAR(r->summary.average_speed.x(), 0.1, 0.01) << delay;
+    EXPECT_LT(r->summary.max_zmp_error, 0.002) << delay;
+  }
+}
+
 TEST(WalkingEngine, StopsAndStandsWithFeetTogether) {
   const WalkResult r = walk({0.1, 0.0, 0.0}, 6.0, 3.0);
   ASSERT_FALSE(r.summary.fell);
