@@ -348,7 +348,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
   std::array<bool, kMaxFeet> empty{};
   for (int j = 0; j < nf_; ++j) {
     const int ph = first_var_phase_ + j;
-    empty[j] = !reached[j] && !known_[slot(ph)];
+    empty[j] = !reached[j];  // a pinned one too: its equality decides, H stays definite
     if (!empty[j]) continue;
     hx(n + j, n + j) += p_.beta;
     if (variableOf(ph - 1) >= 0) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -187,6 +188,29 @@ TEST(MpcWalk, FineSamplingWalksToo) {
   EXPECT_FALSE(r->summary.fell);
   EXPECT_EQ(r->summary.failed_solves, 0);
   EXPECT_LT(r->summary.max_zmp_violation, 1e-9);
+}
+
+TEST(MpcQp, ShortHorizonsStaySolvable) {
+  // Horizons shorter than a step: feet that no sample reaches (and pinned ones) keep the
+  // Hessian definite in both policies.
+  for (const SizePolicy policy : {SizePolicy::kFixed, SizePolicy::kVarying}) {
+    for (const int horizon : {1, 2, 3, 5}) {
+      MpcParameters p;
+      p.size_policy = policy;
+      p.horizon = horizon;
+      p.previewed_steps = 1;
+      p.freeze_samples = std::min(2, horizon);
+      auto created = HerdtMpc::create(p);
+      ASSERT_TRUE(created) << created.error().message();
+      HerdtMpc mpc = std::move(created).value();
+      Eigen::Vector3d sx = Eigen::Vector3d::Zero();
+      Eigen::Vector3d sy = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 30; ++k) {
+        const MpcSolveInfo info = mpc.solve(0.1 * k, sx, sy, {0.0, 0.0}, true);
+        EXPECT_NE(info.qp.status, QpStatus::kNotConvex) << horizon << " " << k;
+      }
+    }
+  }
 }
 
 TEST(MpcQp, MatchesIpoptOnRealInstances) {
