@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "rstep/config/engine_loader.hpp"
 #include "rstep/config/robot_loader.hpp"
 #include "rstep/experiments/walk.hpp"
 
@@ -98,6 +99,7 @@ Command addWalkCommand(CLI::App& parent) {
     double com_noise = 0;
     double zmp_noise = 0;
     std::string robot;
+    std::string config;
     std::string out = "out/walk";
   };
   auto o = std::make_shared<Options>();
@@ -124,6 +126,10 @@ Command addWalkCommand(CLI::App& parent) {
   app->add_option("--zmp-noise", o->zmp_noise, "ZMP measurement noise, std (m)")
       ->capture_default_str();
   app->add_option("--robot", o->robot, "robot description (default data/robots/nao_v5.yaml)")
+      ->type_name("FILE");
+  app->add_option("--config", o->config,
+                  "engine parameters (YAML, e.g. data/engine/default.yaml); default: the "
+                  "library's")
       ->type_name("FILE");
   app->add_option("--out", o->out, "output directory (created)")
       ->capture_default_str()
@@ -158,7 +164,13 @@ Command addWalkCommand(CLI::App& parent) {
         auto robot = config::loadRobotDescription(robot_file);
         if (!robot) return fail(*app, robot.error(), kExitUsage);
 
-        auto result = ex::runLipmWalk(*robot, EngineParameters{}, options);
+        EngineParameters parameters;
+        if (!o->config.empty()) {
+          auto loaded = config::loadEngineParameters(o->config);
+          if (!loaded) return fail(*app, loaded.error(), kExitUsage);
+          parameters = *loaded;
+        }
+        auto result = ex::runLipmWalk(*robot, parameters, options);
         if (!result) return fail(*app, result.error(), kExitUsage);
         auto outputs = ex::writeWalkOutputs(*result, o->out, findGnuplotOrWarn());
         if (!outputs) return fail(*app, outputs.error(), kExitFailure);

@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(rstep_config
   src/robot_loader.cpp
+  src/engine_loader.cpp
 )
 add_library(rstep::config ALIAS rstep_config)
 target_include_directories(rstep_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -31,7 +31,8 @@ rstep_test(test_realtime test_realtime.cpp)
 if(RSTEP_BUILD_APP)
   rstep_test(test_experiments test_lipm_example.cpp test_cli.cpp test_report.cpp)
   target_link_libraries(test_experiments PRIVATE rstep::experiments)
-  target_compile_definitions(test_experiments PRIVATE RSTEP_BINARY="$<TARGET_FILE:rstep>")
+  target_compile_definitions(test_experiments PRIVATE RSTEP_BINARY="$<TARGET_FILE:rstep>"
+                                                      RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_experiments rstep)
 endif()
 

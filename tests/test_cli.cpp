@@ -463,6 +463,14 @@ TEST(CliWalk, WritesLogSummaryAndPlots) {
       "walk --duration 6 --push 3:-8,0 --no-reactive --out " + quote(dir.path() / "n"), kNoGnuplot);
   ASSERT_EQ(n.exit_code, 0) << n.err;
   EXPECT_NE(readFile(dir.path() / "n" / "summary.json").find("\"fell\": true"), std::string::npos);
+
+  // The shipped parameter file gives the library's defaults: the same walk.
+  const Outcome c = rstep("walk --duration 6 --push 3:-8,0 --config " +
+                              quote(fs::path(RSTEP_SOURCE_DIR) / "data/engine/default.yaml") +
+                              " --out " + quote(dir.path() / "c"),
+                          kNoGnuplot);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_EQ(readFile(dir.path() / "c" / "log.csv"), log);
 }
 
 TEST(CliWalk, BadArgumentsExitTwoAndWriteNothing) {
@@ -478,7 +486,8 @@ TEST(CliWalk, BadArgumentsExitTwoAndWriteNothing) {
       {"--push 99:1,2 --duration 5", "--push[0].time"},
       {"--plant moon", "--plant"},
       {"--robot /nonexistent.yaml", "nonexistent"},
-      {"--delay 99", "--delay"}};
+      {"--delay 99", "--delay"},
+      {"--config /nonexistent.yaml", "nonexistent"}};
   for (const auto& [args, named] : cases) {
     const Outcome r = rstep("walk " + args + " --out " + quote(out));
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;

@@ -64,8 +64,8 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
                                  const WalkOptions& options) {
   if (auto e = validate(options)) return *e;
   EngineParameters parameters = parameters_in;
-  parameters.modifier.enabled = options.reactive;
-  parameters.observer_feedback = options.observer;
+  parameters.modifier.enabled = parameters.modifier.enabled && options.reactive;
+  parameters.observer_feedback = parameters.observer_feedback && options.observer;
   parameters.sensors.delay_frames = options.delay_frames;
   auto engine = WalkingEngine::create(description, parameters);
   if (!engine) return engine.error();

@@ -24,9 +24,9 @@ struct WalkOptions {
   /// When the request switches to stop (the robot stops and stands); < 0: never.
   double stop_time = -1.0;
   std::vector<sim::Push> pushes;  ///< world frame
-  bool reactive = true;           ///< Algorithm 1 on (EngineParameters::modifier.enabled)
-  bool observer = true;           ///< observer fed by the sensors
-  std::uint64_t seed = 1;         ///< plant noise
+  bool reactive = true;           ///< false switches Algorithm 1 off (whatever the parameters say)
+  bool observer = true;    ///< false runs the observer open loop (whatever the parameters say)
+  std::uint64_t seed = 1;  ///< plant noise
   Eigen::Vector2d com_noise_std = Eigen::Vector2d::Zero();  ///< [m]
   Eigen::Vector2d zmp_noise_std = Eigen::Vector2d::Zero();  ///< [m]
   int delay_frames = 0;  ///< plant sensor delay, compensated by the engine (sensors.delay_frames)

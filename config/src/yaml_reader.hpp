@@ -1,0 +1,230 @@
+// Internal to rstep_config: reading YAML maps with errors that name the dotted key, its value
+// and line, and what is allowed; unknown keys refused. Used by the robot and engine loaders.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <charconv>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "rstep/core/expected.hpp"
+
+namespace rstep::config::detail {
+
+// Thrown by the parser on the first problem, caught in parseRobotDescription: the loader runs
+// at initialisation only, where exceptions are fine; nothing escapes this file.
+struct Failure {
+  Error error;
+};
+
+inline std::string dotted(const std::string& prefix, std::string_view key) {
+  std::string out = prefix;
+  if (!out.empty()) out += '.';
+  out += key;
+  return out;
+}
+
+class Source {
+ public:
+  explicit Source(std::string_view name) : name_(name) {}
+
+  /// "<source> line N" for a node read from the text.
+  [[nodiscard]] std::string where(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.is_null() || mark.line < 0) return name_;
+    return name_ + " line " + std::to_string(mark.line + 1);
+  }
+
+  /// The scalar (or a short form of the node) and where it is, for messages.
+  [[nodiscard]] std::string shown(const YAML::Node& node) const {
+    std::string text;
+    if (node.IsScalar()) {
+      text = "'" + node.Scalar() + "'";
+    } else if (node.IsSequence()) {
+      text = "a list of " + std::to_string(node.size());
+    } else if (node.IsMap()) {
+      text = "a map";
+    } else {
+      text = "(empty)";
+    }
+    return text + " (" + where(node) + ")";
+  }
+
+ private:
+  std::string name_;
+};
+
+/// Reads one YAML map; remembers the keys read so that finish() can refuse unknown ones.
+class MapReader {
+ public:
+  MapReader(const Source& source, YAML::Node node, std::string name)
+      : source_(source), node_(std::move(node)), name_(std::move(name)) {
+    if (!node_.IsMap()) {
+      throw Failure{Error{name_.empty() ? "file" : name_, source_.shown(node_),
+                          "must be a map of keys (docs/robot.md)"}};
+    }
+  }
+
+  [[nodiscard]] const std::string& name() const { return name_; }
+
+  /// The value of a required key.
+  YAML::Node required(std::string_view key, std::string_view what) {
+    seen_.emplace_back(key);
+    const YAML::Node& map = node_;  // const: a lookup must never insert
+    YAML::Node child = map[std::string(key)];
+    if (!child.IsDefined()) {
+      const std::string parent = name_.empty() ? "the top level" : name_;
+      throw Failure{Error{dotted(name_, key), "(missing)",
+                          "required: " + std::string(what) + "; missing from " + parent + " (" +
+                              source_.where(node_) + ")"}};
+    }
+    return child;
+  }
+
+  /// The value of an optional key (undefined if absent).
+  YAML::Node optional(std::string_view key) {
+    seen_.emplace_back(key);
+    const YAML::Node& map = node_;
+    return map[std::string(key)];
+  }
+
+  MapReader map(std::string_view key) {
+    return MapReader(source_, required(key, "a map"), dotted(name_, key));
+  }
+
+  double number(std::string_view key, std::string_view unit) {
+    return toNumber(required(key, "a number (" + std::string(unit) + ")"), dotted(name_, key),
+                    unit);
+  }
+
+  std::optional<double> optionalNumber(std::string_view key, std::string_view unit) {
+    const YAML::Node child = optional(key);
+    if (!child.IsDefined()) return std::nullopt;
+    return toNumber(child, dotted(name_, key), unit);
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(std::string_view key, std::string_view unit) {
+    const std::string what =
+        "a list of " + std::to_string(N) + " numbers (" + std::string(unit) + ")";
+    const YAML::Node child = required(key, what);
+    const std::string name = dotted(name_, key);
+    if (!child.IsSequence() || child.size() != static_cast<std::size_t>(N)) {
+      throw Failure{Error{name, source_.shown(child), "must be " + what}};
+    }
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) {
+      v[i] =
+          toNumber(child[static_cast<std::size_t>(i)], name + "[" + std::to_string(i) + "]", unit);
+    }
+    return v;
+  }
+
+  std::string text(std::string_view key) {
+    const YAML::Node child = required(key, "a text");
+    if (!child.IsScalar()) {
+      throw Failure{Error{dotted(name_, key), source_.shown(child), "must be a text"}};
+    }
+    return child.Scalar();
+  }
+
+  // Optional keys that override a default (the engine parameters): absent keys keep it.
+  void set(std::string_view key, std::string_view unit, double& target) {
+    if (auto v = optionalNumber(key, unit)) target = *v;
+  }
+  void set(std::string_view key, std::string_view unit, int& target) {
+    const YAML::Node child = optional(key);
+    if (!child.IsDefined()) return;
+    const double v = toNumber(child, dotted(name_, key), unit);
+    if (v != static_cast<double>(static_cast<long long>(v)) || v < -1e9 || v > 1e9) {
+      throw Failure{Error{dotted(name_, key), source_.shown(child), "must be an integer"}};
+    }
+    target = static_cast<int>(v);
+  }
+  void set(std::string_view key, bool& target) {
+    const YAML::Node child = optional(key);
+    if (!child.IsDefined()) return;
+    if (child.IsScalar() && (child.Scalar() == "true" || child.Scalar() == "false")) {
+      target = child.Scalar() == "true";
+      return;
+    }
+    throw Failure{Error{dotted(name_, key), source_.shown(child), "must be true or false"}};
+  }
+  template <int N>
+  void set(std::string_view key, std::string_view unit, Eigen::Matrix<double, N, 1>& target) {
+    if (optional(key).IsDefined()) target = vector<N>(key, unit);
+  }
+  /// An optional text that must be one of `choices`; returns its index, or -1 if absent.
+  int choice(std::string_view key, std::initializer_list<std::string_view> choices) {
+    const YAML::Node child = optional(key);
+    if (!child.IsDefined()) return -1;
+    std::string allowed = "must be one of";
+    int i = 0;
+    for (std::string_view c : choices) {
+      if (child.IsScalar() && child.Scalar() == c) return i;
+      allowed += (i++ ? ", " : " ") + std::string(c);
+    }
+    throw Failure{Error{dotted(name_, key), source_.shown(child), allowed}};
+  }
+  /// An optional sub-map.
+  std::optional<MapReader> optionalMap(std::string_view key) {
+    const YAML::Node child = optional(key);
+    if (!child.IsDefined()) return std::nullopt;
+    return MapReader(source_, child, dotted(name_, key));
+  }
+
+  /// Refuses keys that were not read.
+  void finish() const {
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.Scalar();
+      bool known = false;
+      for (const std::string& s : seen_) known = known || s == key;
+      if (known) continue;
+      std::string allowed = "unknown key; allowed here: ";
+      for (std::size_t i = 0; i < seen_.size(); ++i) allowed += (i ? ", " : "") + seen_[i];
+      throw Failure{Error{dotted(name_, key), "(" + source_.where(entry.first) + ")", allowed}};
+    }
+  }
+
+ private:
+  double toNumber(const YAML::Node& node, const std::string& name, std::string_view unit) const {
+    if (node.IsScalar()) {
+      std::string text = node.Scalar();
+      if (!text.empty() && text.front() == '+') text.erase(0, 1);
+      double value = 0;
+      const char* end = text.data() + text.size();
+      const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+      if (ec == std::errc() && ptr == end && !text.empty()) return value;
+    }
+    throw Failure{Error{name, source_.shown(node), "must be a number (" + std::string(unit) + ")"}};
+  }
+
+  const Source& source_;
+  YAML::Node node_;
+  std::string name_;
+  std::vector<std::string> seen_;
+};
+
+/// Parses YAML text into a node, or the error naming the source, line and column.
+inline std::optional<Error> loadYaml(std::string_view yaml, std::string_view source,
+                                     YAML::Node& root) {
+  try {
+    root.reset(YAML::Load(std::string(yaml)));
+  } catch (const YAML::Exception& e) {
+    std::string where(source);
+    if (!e.mark.is_null()) {
+      where += " line " + std::to_string(e.mark.line + 1) + ", column " +
+               std::to_string(e.mark.column + 1);
+    }
+    return Error{"file", where, "must be valid YAML (" + e.msg + ")"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace rstep::config::detail

@@ -1,0 +1,107 @@
+// data/engine/default.yaml holds the library defaults; the loader refuses unknown keys, wrong
+// types and out-of-range values by name.
+#include <gtest/gtest.h>
+
+#include "rstep/config/engine_loader.hpp"
+
+namespace rstep {
+namespace {
+
+std::string messageOf(std::string_view yaml) {
+  auto p = config::parseEngineParameters(yaml, "test.yaml");
+  return p ? std::string("accepted") : p.error().message();
+}
+
+TEST(EngineLoader, DefaultFileEqualsTheLibraryDefaults) {
+  auto loaded = config::loadEngineParameters(RSTEP_SOURCE_DIR "/data/engine/default.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  const EngineParameters d;
+  const EngineParameters& p = *loaded;
+  EXPECT_EQ(p.preview.g, d.preview.g);
+  EXPECT_EQ(p.preview.zc, d.preview.zc);
+  EXPECT_EQ(p.preview.preview, d.preview.preview);
+  EXPECT_EQ(p.preview.qe, d.preview.qe);
+  EXPECT_EQ(p.preview.qx, d.preview.qx);
+  EXPECT_EQ(p.preview.r, d.preview.r);
+  EXPECT_EQ(p.preview.ql, d.preview.ql);
+  EXPECT_EQ(p.preview.ro, d.preview.ro);
+  EXPECT_EQ(p.preview.discretization, d.preview.discretization);
+  EXPECT_EQ(p.modifier.enabled, d.modifier.enabled);
+  EXPECT_EQ(p.modifier.kmax, d.modifier.kmax);
+  EXPECT_EQ(p.modifier.mmax, d.modifier.mmax);
+  EXPECT_EQ(p.modifier.min_lead, d.modifier.min_lead);
+  EXPECT_EQ(p.modifier.max_lead, d.modifier.max_lead);
+  const WalkingParameters& w = p.walking;
+  const WalkingParameters& dw = d.walking;
+  for (auto [a, b] : {std::pair{w.step_duration, dw.step_duration},
+                      {w.double_support_ratio, dw.double_support_ratio},
+                      {w.lateral_distance, dw.lateral_distance},
+                      {w.min_lateral_distance, dw.min_lateral_distance},
+                      {w.reach_x_min, dw.reach_x_min},
+                      {w.reach_x_max, dw.reach_x_max},
+                      {w.reach_y_max, dw.reach_y_max},
+                      {w.reach_yaw_max, dw.reach_yaw_max},
+                      {w.step_height, dw.step_height},
+                      {w.max_speed_forward, dw.max_speed_forward},
+                      {w.max_speed_backward, dw.max_speed_backward},
+                      {w.max_speed_sideways, dw.max_speed_sideways},
+                      {w.max_speed_turn, dw.max_speed_turn},
+                      {w.max_accel_forward, dw.max_accel_forward},
+                      {w.request_time_constant, dw.request_time_constant},
+                      {w.zmp_margin, dw.zmp_margin},
+                      {w.zmp_x_travel_max, dw.zmp_x_travel_max},
+                      {w.zmp_y_transfer, dw.zmp_y_transfer},
+                      {w.veto_margin, dw.veto_margin}}) {
+    EXPECT_EQ(a, b);
+  }
+  EXPECT_EQ(p.swing.forward_fractions, d.swing.forward_fractions);
+  EXPECT_EQ(p.swing.height_fractions, d.swing.height_fractions);
+  EXPECT_EQ(p.orientation.gamma1, d.orientation.gamma1);
+  EXPECT_EQ(p.orientation.gamma2, d.orientation.gamma2);
+  EXPECT_EQ(p.sensors.delay_frames, d.sensors.delay_frames);
+  EXPECT_EQ(p.sensors.max_angular_velocity, d.sensors.max_angular_velocity);
+  EXPECT_EQ(p.sensors.max_acceleration, d.sensors.max_acceleration);
+  EXPECT_EQ(p.arms.swing_gain, d.arms.swing_gain);
+  EXPECT_EQ(p.arms.elbow_roll, d.arms.elbow_roll);
+  EXPECT_EQ(p.com_iterations, d.com_iterations);
+  EXPECT_EQ(p.saturate_observed_zmp, d.saturate_observed_zmp);
+  EXPECT_EQ(p.modified_step_threshold, d.modified_step_threshold);
+}
+
+TEST(EngineLoader, EmptyOrPartialFilesKeepTheDefaults) {
+  auto empty = config::parseEngineParameters("", "empty.yaml");
+  ASSERT_TRUE(empty);
+  EXPECT_EQ(empty->modifier.kmax, 1);
+  auto partial = config::parseEngineParameters("step_modifier:\n  kmax: 3\n  enabled: false\n");
+  ASSERT_TRUE(partial) << partial.error().message();
+  EXPECT_EQ(partial->modifier.kmax, 3);
+  EXPECT_FALSE(partial->modifier.enabled);
+  EXPECT_EQ(partial->walking.step_duration, WalkingParameters{}.step_duration);
+}
+
+TEST(EngineLoader, RefusesByName) {
+  EXPECT_EQ(messageOf("walking:\n  step_durtion: 0.3\n").rfind("walking.step_durtion", 0), 0u)
+      << messageOf("walking:\n  step_durtion: 0.3\n");
+  EXPECT_NE(messageOf("walking:\n  step_durtion: 0.3\n").find("step_duration"), std::string::npos);
+  EXPECT_EQ(
+      messageOf("walking:\n  step_duration: fast\n").rfind("walking.step_duration = 'fast'", 0),
+      0u);
+  EXPECT_EQ(messageOf("step_modifier:\n  kmax: 1.5\n").rfind("step_modifier.kmax", 0), 0u);
+  EXPECT_EQ(messageOf("step_modifier:\n  enabled: yes please\n").rfind("step_modifier.enabled", 0),
+            0u);
+  EXPECT_EQ(messageOf("preview:\n  discretization: rk4\n").rfind("preview.discretization", 0), 0u);
+  EXPECT_EQ(messageOf("preview:\n  ql: [1, 2]\n").rfind("preview.ql", 0), 0u);
+  // In range: rstep::validate's message.
+  EXPECT_EQ(messageOf("preview:\n  zc: -1\n").rfind("preview.zc = -1", 0), 0u)
+      << messageOf("preview:\n  zc: -1\n");
+  EXPECT_EQ(messageOf("walking:\n  frame_period: 0.02\n").rfind("walking.frame_period = 0.02", 0),
+            0u);
+  EXPECT_EQ(messageOf("robots:\n  x: 1\n").rfind("robots", 0), 0u);
+  EXPECT_EQ(messageOf("walking: [1, 2\n").rfind("file = test.yaml line", 0), 0u);
+  auto missing = config::loadEngineParameters("/nonexistent/engine.yaml");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().parameter, "file");
+}
+
+}  // namespace
+}  // namespace rstep
