@@ -13,6 +13,7 @@
 #include "qp_test_support.hpp"
 #include "rstep/mpc/herdt_mpc.hpp"
 #include "rstep/mpc/mpc_walk.hpp"
+#include "sanitizer.hpp"
 
 namespace rstep::mpc {
 namespace {
@@ -183,6 +184,11 @@ TEST(MpcWalk, FineSamplingWalksToo) {
   o.mpc.sampling_period = 0.01;
   o.mpc.horizon = 160;
   o.solve_period = 0.01;
+  if (test::kSanitized) {  // 8x cheaper under ASan: the same horizon at 0.02 s (164 variables)
+    o.mpc.sampling_period = 0.02;
+    o.mpc.horizon = 80;
+    o.solve_period = 0.02;
+  }
   const auto r = runMpcWalk(o);
   ASSERT_TRUE(r.hasValue()) << r.error().message();
   EXPECT_FALSE(r->summary.fell);
@@ -231,7 +237,9 @@ TEST(MpcQp, MatchesIpoptOnRealInstances) {
       ASSERT_EQ(info.qp.status, QpStatus::kOptimal) << k;
       const std::string what = std::string(toString(policy)) + " solve " + std::to_string(k);
       test::expectKkt(mpc.problem(), mpc.solver(), what.c_str());
-      test::expectSameAsIpopt(mpc.problem(), info.qp, mpc.solver(), what.c_str());
+      if (k % test::ipoptEvery() == 0) {
+        test::expectSameAsIpopt(mpc.problem(), info.qp, mpc.solver(), what.c_str());
+      }
       ++instances;
       // Follow the plan (the model is exact), with a push now and then.
       for (int f = 0; f < 10; ++f) {

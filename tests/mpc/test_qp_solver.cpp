@@ -10,6 +10,7 @@
 #include "ipopt_reference.hpp"
 #include "qp_test_support.hpp"
 #include "rstep/mpc/qp_solver.hpp"
+#include "sanitizer.hpp"
 
 namespace rstep::mpc {
 namespace {
@@ -87,7 +88,7 @@ TEST(QpSolver, MatchesIpoptOnRandomProblems) {
     ASSERT_EQ(info.status, QpStatus::kOptimal) << what;
     active_total += info.active;
     test::expectKkt(p, solver, what.c_str());
-    test::expectSameAsIpopt(p, info, solver, what.c_str());
+    if (trial % test::ipoptEvery() == 0) test::expectSameAsIpopt(p, info, solver, what.c_str());
   }
   EXPECT_GT(active_total, 700);  // the instances do exercise the active set
 }
@@ -138,7 +139,8 @@ TEST(QpSolver, ReportsInfeasibleProblems) {
     p.ineqVector()(1) = -1.0;
     const QpInfo info = solver.solve(p);
     EXPECT_EQ(info.status, QpStatus::kInfeasible) << trial;
-    if (trial % 50 == 0) {  // Ipopt agrees that there is no solution (it is slow to say so)
+    if (trial % (50 * test::ipoptEvery()) ==
+        0) {  // Ipopt agrees that there is no solution (it is slow to say so)
       EXPECT_FALSE(test::solveWithIpopt(p).solved) << trial;
     }
     // With a warm start from rows that cannot all be active: still infeasible.
