@@ -3,8 +3,11 @@
 // support polygon, stops; the API refuses bad parameters and survives bad sensors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <vector>
 
 #include "kinematics_test_support.hpp"
 #include "rstep/core/walking_engine.hpp"
@@ -122,6 +125,49 @@ INSTANTIATE_TEST_SUITE_P(Pushes, EnginePush,
                          [](const ::testing::TestParamInfo<PushCase>& info) {
                            return std::string(info.param.name);
                          });
+
+TEST(WalkingEngine, AVetoedModificationIsDeferredToALaterStep) {
+  // A push to the left: the lateral shift that would bring the right foot inward (below the
+  // minimum lateral distance) is vetoed for that step and goes to the next one (kmax = 2), which
+  // lands on the left and can move outward. The feet never come closer than allowed.
+  EngineParameters parameters;
+  parameters.modifier.kmax = 2;
+  WalkOptions options;
+  options.duration = 6.0;
+  options.pushes = {sim::Push{sim::PushKind::kForce, 3.0, {0.0, 8.0}, 0.1}};
+  auto r = experiments::runLipmWalk(test::naoV5(), parameters, options);
+  ASSERT_TRUE(r);
+  EXPECT_FALSE(r->summary.fell);
+  // Decisions on step 1 in y while step 0 was inside the lead window (so skipped for a veto or
+  // its bound), and the lateral sums per step id.
+  const int step_frames = WalkingParameters{}.stepFrames();
+  std::vector<std::int64_t> passed_over;
+  std::map<std::int64_t, double> lateral;
+  for (const experiments::WalkRow& row : r->rows) {
+    const EngineSignals& s = row.signals;
+    for (int i = 0; i < s.modification_count; ++i) {
+      const AppliedModification& m = s.modifications[static_cast<std::size_t>(i)];
+      if (m.decided.axis != 1) continue;
+      lateral[m.decided.step_id] += m.applied;
+      if (m.decided.step_index == 1 && m.applied != 0 &&
+          m.decided.t0 - step_frames >= EngineParameters{}.modifier.min_lead) {
+        passed_over.push_back(m.decided.step_id - 1);
+      }
+    }
+    const Pose2 left_in_right = relative(s.foot[index(Side::kRight)], s.foot[index(Side::kLeft)]);
+    ASSERT_GT(left_in_right.y, WalkingParameters{}.min_lateral_distance - 1e-9) << s.time;
+  }
+  ASSERT_FALSE(passed_over.empty());
+  for (std::int64_t id : passed_over) {
+    // The step passed over is a right-foot landing, for which a shift to the left is inward
+    // (vetoed at the minimum lateral distance): it was never moved left, only outward.
+    const auto landing = std::find_if(r->footsteps.begin(), r->footsteps.end(),
+                                      [id](const Footstep& f) { return f.id == id; });
+    ASSERT_NE(landing, r->footsteps.end()) << id;
+    EXPECT_EQ(landing->side, Side::kRight) << id;
+    EXPECT_LE(lateral[id], 0.0) << id;
+  }
+}
 
 TEST(WalkingEngine, CompensatesASensorDelayOfThreeFrames) {
   // The LIPM robot's sensors describe the robot 3 frames ago (the Nao's delay); the engine
