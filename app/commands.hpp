@@ -31,6 +31,8 @@ Command addGainsCommand(CLI::App& parent);
 Command addLipmExampleCommand(CLI::App& parent);
 Command addDemoCommand(CLI::App& parent);
 Command addWalkCommand(CLI::App& parent);
+/// `rstep experiment <name>` (now: timing, app/cmd_timing.cpp; built with rstep_mpc).
+Command addExperimentCommand(CLI::App& parent);
 
 /// Prints "rstep <command>: <message>" on one line to stderr and returns `code`.
 int fail(const CLI::App& command, const std::string& message, int code);

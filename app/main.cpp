@@ -31,8 +31,11 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", "rstep " RSTEP_VERSION);
   app.require_subcommand(0, 1);
   app.footer("Every flag, output and exit code: docs/commands.md");
-  const std::vector<Command> commands{addGainsCommand(app), addLipmExampleCommand(app),
-                                      addDemoCommand(app), addWalkCommand(app)};
+  std::vector<Command> commands{addGainsCommand(app), addLipmExampleCommand(app),
+                                addDemoCommand(app), addWalkCommand(app)};
+#ifdef RSTEP_HAVE_MPC
+  commands.push_back(addExperimentCommand(app));
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

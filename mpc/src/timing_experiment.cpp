@@ -334,7 +334,7 @@ Expected<TimingOutputs> writeTimingOutputs(const TimingResult& result,
   md.paragraph("Machine: " + result.machine +
                ". Walk: " + formatValue(result.options.velocity_world.x()) + " m/s forward for " +
                formatValue(result.options.duration) +
-               " s on the LIPM plant, pushed as in the options (default 1 N s forward at 1.6 s). "
+               " s on the LIPM plant, pushed as in the options (default 0.5 N s forward at 1.6 s). "
                "Times are wall-clock per call; the MPC's include building the QP. The paper "
                "measured on an Intel Core i5 at 1.8 GHz with qpOASES; see docs/mpc.md.");
   md.paragraph(timingTable(result));

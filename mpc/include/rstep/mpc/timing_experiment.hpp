@@ -31,8 +31,9 @@ namespace rstep::mpc {
 struct TimingOptions {
   double duration = 4.0;                     ///< [s] (the paper's Fig. 8 spans 4 s)
   Eigen::Vector2d velocity_world{0.1, 0.0};  ///< request [m/s]
-  /// Default: a forward impulse of 1 N s at 1.6 s (Fig. 8's walk is disturbed at 1.6 s).
-  std::vector<sim::Push> pushes{{sim::PushKind::kImpulse, 1.6, {1.0, 0.0}, 0.0}};
+  /// Default: a forward impulse of 0.5 N s at 1.6 s (Fig. 8's walk is disturbed at 1.6 s);
+  /// both controllers recover from it (the preview engine falls at 1 N s here).
+  std::vector<sim::Push> pushes{{sim::PushKind::kImpulse, 1.6, {0.5, 0.0}, 0.0}};
   std::uint64_t seed = 1;
   bool cold = true;     ///< also the cold-started configurations
   bool resolve = true;  ///< also mpc_100hz_resolve_*
