@@ -59,7 +59,7 @@ TEST(MujocoEngine, StandsTenSecondsWithTheEngineInTheLoopWithoutObserverFeedback
 }
 
 // Disabled: with the observer fed by the measured CoM and ZMP (the engine's defaults), the
-// standing robot tips over backwards within about 1 s (docs/simulation.md, "The walking engine
+// standing robot falls within about 1 s (docs/simulation.md, "The walking engine
 // in the loop"). Enable it when the closed loop is stable on this plant.
 TEST(MujocoEngine, DISABLED_StandsTenSecondsWithTheEngineInTheLoop) {
   const StandRun run = standWithEngine(EngineParameters{}, 10.0);
