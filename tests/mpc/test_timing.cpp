@@ -1,0 +1,53 @@
+// The timing experiment's statistics and its timing.json (no timing is asserted).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "rstep/mpc/timing_experiment.hpp"
+
+namespace rstep::mpc {
+namespace {
+
+TEST(TimingStats, MeanMedianNearestRankP99MaxAndStanceChanges) {
+  std::vector<double> t;
+  std::vector<bool> flags;
+  for (int i = 1; i <= 200; ++i) {
+    t.push_back(i);
+    flags.push_back(i == 7 || i == 50);
+  }
+  const TimingStats s = timingStats(t, flags);
+  EXPECT_DOUBLE_EQ(s.mean_us, 100.5);
+  EXPECT_DOUBLE_EQ(s.median_us, 100.5);
+  EXPECT_DOUBLE_EQ(s.p99_us, 198.0);  // the 198th of 200 sorted values
+  EXPECT_DOUBLE_EQ(s.max_us, 200.0);
+  EXPECT_DOUBLE_EQ(s.stance_change_max_us, 50.0);
+  EXPECT_EQ(s.samples, 200);
+  EXPECT_EQ(s.stance_changes, 2);
+  const TimingStats none = timingStats({3.0}, {false});
+  EXPECT_DOUBLE_EQ(none.median_us, 3.0);
+  EXPECT_TRUE(std::isnan(none.stance_change_max_us));
+}
+
+TEST(TimingJson, MapsEveryConfigurationToItsStatistics) {
+  TimingResult r;
+  for (const char* name : {"preview_engine", "mpc_10hz_fixed"}) {
+    TimingSeries s;
+    s.name = name;
+    s.compute_us = {1.0, 2.0, 3.0};
+    s.stance_change = {false, true, false};
+    s.stats = timingStats(s.compute_us, s.stance_change);
+    r.series.push_back(s);
+  }
+  const std::string json = timingJson(r);
+  for (const char* key :
+       {"\"preview_engine\"", "\"mpc_10hz_fixed\"", "\"mean_us\"", "\"median_us\"", "\"p99_us\"",
+        "\"max_us\"", "\"stance_change_max_us\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
+  EXPECT_NE(timingTable(r).find("| mpc_10hz_fixed |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rstep::mpc
