@@ -54,10 +54,18 @@ int supportPolygon(const std::array<FootPose, kSideCount>& foot, Phase phase, Si
           Eigen::Vector2d{c * l.x() - sn * l.y(), sn * l.x() + c * l.y()};
     }
   }
-  std::sort(points.begin(), points.begin() + n,
-            [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-              return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-            });
+  // Insertion sort by (x, y): at most 8 points.
+  for (int i = 1; i < n; ++i) {
+    const Eigen::Vector2d p = points[static_cast<std::size_t>(i)];
+    int j = i - 1;
+    while (j >= 0 && (points[static_cast<std::size_t>(j)].x() > p.x() ||
+                      (points[static_cast<std::size_t>(j)].x() == p.x() &&
+                       points[static_cast<std::size_t>(j)].y() > p.y()))) {
+      points[static_cast<std::size_t>(j + 1)] = points[static_cast<std::size_t>(j)];
+      --j;
+    }
+    points[static_cast<std::size_t>(j + 1)] = p;
+  }
   int k = 0;  // Andrew's monotone chain
   for (int i = 0; i < n; ++i) {
     while (k >= 2 &&
