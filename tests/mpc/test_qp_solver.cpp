@@ -139,8 +139,8 @@ TEST(QpSolver, ReportsInfeasibleProblems) {
     p.ineqVector()(1) = -1.0;
     const QpInfo info = solver.solve(p);
     EXPECT_EQ(info.status, QpStatus::kInfeasible) << trial;
-    if (trial % (50 * test::ipoptEvery()) ==
-        0) {  // Ipopt agrees that there is no solution (it is slow to say so)
+    // Ipopt agrees that there is no solution (slow to say so; not under ASan, 20 s there).
+    if (!test::kSanitized && trial % 50 == 0) {
       EXPECT_FALSE(test::solveWithIpopt(p).solved) << trial;
     }
     // With a warm start from rows that cannot all be active: still infeasible.
