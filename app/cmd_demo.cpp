@@ -9,6 +9,9 @@
 #include "rstep/config/robot_loader.hpp"
 #include "rstep/experiments/lipm_example_output.hpp"
 #include "rstep/experiments/walk.hpp"
+#ifdef RSTEP_HAVE_MPC
+#include "rstep/mpc/timing_experiment.hpp"
+#endif
 
 namespace rstep::app {
 namespace {
@@ -115,7 +118,11 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
 // Runs every stage, writing into `dir`; returns the exit code.
 int runDemo(const CLI::App& app, const fs::path& dir) {
   const std::optional<fs::path> reference = findPublishedReference();
+#ifdef RSTEP_HAVE_MPC
+  const int count = 6;
+#else
   const int count = 5;
+#endif
   const auto gnuplot = findGnuplotOrWarn();
   ex::MarkdownReport md;
   md.heading(1, "rstep demo")
@@ -213,7 +220,39 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
              rows);
   }
 
-  stage(5, count, "report");
+#ifdef RSTEP_HAVE_MPC
+  // The paper's timing comparison (section VI-B): the preview engine's frame against the MPC
+  // with automatic footstep placement, on the same machine in the same run.
+  stage(5, count, "timing: preview engine frame vs MPC (10 Hz and 100 Hz, fixed and varying)");
+  {
+    auto robot = config::loadRobotDescription(defaultRobotFile());
+    if (!robot) return fail(app, robot.error(), kExitUsage);
+    mpc::TimingOptions options;
+    options.robot = *robot;
+    options.cold = false;  // the cold starts and the 100 Hz re-solves: rstep experiment timing
+    options.resolve = false;
+    auto result = mpc::runTimingExperiment(options);
+    if (!result) return fail(app, result.error(), kExitFailure);
+    auto outputs = mpc::writeTimingOutputs(*result, dir / "timing", gnuplot);
+    if (!outputs) return fail(app, outputs.error(), kExitFailure);
+    md.heading(2, "Timing: preview engine against the MPC (paper section VI-B)")
+        .paragraph(
+            "A walk at 0.1 m/s on the LIPM plant, pushed at 1.6 s (0.5 N s), with the "
+            "whole preview walking-engine frame timed, and the MPC with automatic footstep "
+            "placement (Herdt et al. 2010, docs/mpc.md) solved at 10 Hz and at 100 Hz, "
+            "with a fixed and a varying problem size, warm started. Machine: " +
+            result->machine +
+            ". Data: [timing/timing.json](timing/timing.json). "
+            "The cold starts and the re-solve configurations: `rstep experiment timing`.");
+    md.paragraph(mpc::timingTable(*result));
+    if (outputs->plots_rendered) {
+      md.image("preview engine frame time (Fig. 7)", "timing/fig7_preview.png");
+      md.image("MPC solve time (Fig. 8)", "timing/fig8_mpc.png");
+    }
+  }
+#endif
+
+  stage(count, count, "report");
   const fs::path report = dir / "report.md";
   if (auto e = ex::writeTextFile(report, md.text())) return fail(app, *e, kExitFailure);
   std::printf("report: %s\n", report.c_str());
