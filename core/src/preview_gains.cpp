@@ -75,7 +75,8 @@ Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) 
 
   PreviewGains out;
   out.parameters = parameters;
-  out.model = LipmModel::make(parameters.g, parameters.zc, parameters.dt, parameters.discretization);
+  out.model =
+      LipmModel::make(parameters.g, parameters.zc, parameters.dt, parameters.discretization);
   const Eigen::Matrix3d& a0 = out.model.a0;
   const Eigen::Vector3d& b = out.model.b;
   const Eigen::RowVector3d& c = out.model.c;

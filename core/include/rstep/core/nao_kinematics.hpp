@@ -49,7 +49,6 @@
 
 namespace rstep {
 
-
 /// All joints of the Nao H25, in the order of the robot's own software (NAOqi's body joint
 /// list). This is the joint order of rstep: JointAngles, logs and commands use it.
 /// 26 names for 25 degrees of freedom: RHipYawPitch is driven by the same motor as

@@ -16,7 +16,6 @@
 
 namespace rstep {
 
-
 /// A pose on the ground: position [m] and yaw [rad], world frame.
 struct Pose2 {
   double x = 0;
