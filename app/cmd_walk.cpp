@@ -10,7 +10,11 @@
 #include "commands.hpp"
 #include "rstep/config/engine_loader.hpp"
 #include "rstep/config/robot_loader.hpp"
+#include "rstep/experiments/report.hpp"
 #include "rstep/experiments/walk.hpp"
+#ifdef RSTEP_HAVE_MPC
+#include "rstep/mpc/mpc_walk.hpp"
+#endif
 
 namespace rstep::app {
 
@@ -80,6 +84,134 @@ Expected<sim::Push> parsePush(const std::string& text, double default_duration) 
   return push;
 }
 
+#ifdef RSTEP_HAVE_MPC
+namespace {
+
+/// `rstep walk --controller mpc`: the MPC baseline on the LIPM plant from the same request and
+/// pushes; the same kinds of outputs (log.csv, summary.json, top and x plots).
+int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
+                      const RobotDescription& robot, const std::string& out) {
+  if (walk.speed.z() != 0) {
+    return fail(app,
+                "--speed vtheta = " + formatValue(walk.speed.z()) +
+                    ": must be 0 with --controller mpc (the MPC walks straight)",
+                kExitUsage);
+  }
+  if (walk.stop_time >= 0 || walk.delay_frames != 0 || !walk.reactive || !walk.observer ||
+      walk.com_noise_std.any() || walk.zmp_noise_std.any()) {
+    return fail(app,
+                "--stop, --delay, --no-reactive, --no-observer and the noise options apply to "
+                "the preview engine only: not with --controller mpc",
+                kExitUsage);
+  }
+  mpc::MpcWalkOptions options;
+  options.velocity_world = walk.speed.head<2>();
+  options.duration = walk.duration;
+  options.pushes = walk.pushes;
+  options.seed = walk.seed;
+  options.plant.mass = totalMass(robot);
+  if (auto e = mpc::validate(options)) return fail(app, *e, kExitUsage);
+  auto result = mpc::runMpcWalk(options);
+  if (!result) return fail(app, result.error(), kExitUsage);
+  if (auto e = ex::createOutputDirectory(out)) return fail(app, *e, kExitFailure);
+
+  const std::vector<mpc::MpcWalkFrame>& frames = result->frames;
+  std::vector<ex::Column> columns;
+  const auto add = [&](const std::string& name, auto f) {
+    ex::Column c{name, {}};
+    for (const mpc::MpcWalkFrame& frame : frames) c.values.push_back(f(frame));
+    columns.push_back(std::move(c));
+  };
+  add("time", [](const mpc::MpcWalkFrame& f) { return f.time; });
+  for (int i = 0; i < 2; ++i) {
+    const std::string a(1, "xy"[i]);
+    add("com_" + a, [i](const mpc::MpcWalkFrame& f) { return f.com_world(i); });
+    add("com_vel_" + a, [i](const mpc::MpcWalkFrame& f) { return f.com_velocity_world(i); });
+    add("zmp_cmd_" + a, [i](const mpc::MpcWalkFrame& f) { return f.zmp_world(i); });
+    add("support_" + a, [i](const mpc::MpcWalkFrame& f) { return f.support_world(i); });
+    add("next_foot_" + a, [i](const mpc::MpcWalkFrame& f) { return f.next_foot_world(i); });
+  }
+  add("solved", [](const mpc::MpcWalkFrame& f) { return f.solved ? 1.0 : 0.0; });
+  add("solve_time_us", [](const mpc::MpcWalkFrame& f) { return f.solve_time_s * 1e6; });
+  add("stance_changed", [](const mpc::MpcWalkFrame& f) { return f.stance_changed ? 1.0 : 0.0; });
+  add("qp_status", [](const mpc::MpcWalkFrame& f) { return static_cast<double>(f.status); });
+  add("qp_iterations",
+      [](const mpc::MpcWalkFrame& f) { return static_cast<double>(f.iterations); });
+  if (auto e = ex::writeCsv(fs::path(out) / "log.csv", columns)) return fail(app, *e, kExitFailure);
+
+  const mpc::MpcWalkSummary& s = result->summary;
+  ex::JsonObject json;
+  json.add("plant", ex::jsonString("lipm"))
+      .add("controller", ex::jsonString("mpc"))
+      .add("fell", s.fell ? "true" : "false")
+      .add("fall_time", s.fell ? ex::jsonNumber(s.fall_time) : "null")
+      .add("duration", frames.empty() ? 0.0 : frames.back().time + options.plant.dt)
+      .add("steps", static_cast<double>(s.steps))
+      .add("modified_steps", "null")  // the MPC places every step itself: nothing to modify
+      .add("max_zmp_error", "null")   // no reference ZMP: see max_zmp_violation
+      .add("max_zmp_violation", s.max_zmp_violation)
+      .add("mean_velocity_last_two_steps", "[" + ex::jsonNumber(s.mean_velocity_world.x()) + ", " +
+                                               ex::jsonNumber(s.mean_velocity_world.y()) + "]")
+      .add("solves", static_cast<double>(s.solves))
+      .add("failed_solves", static_cast<double>(s.failed_solves))
+      .add("mean_solve_time_us", s.mean_solve_time_s * 1e6)
+      .add("max_solve_time_us", s.max_solve_time_s * 1e6);
+  if (auto e = ex::writeTextFile(fs::path(out) / "summary.json", json.text() + "\n")) {
+    return fail(app, *e, kExitFailure);
+  }
+
+  const auto gnuplot = findGnuplotOrWarn();
+  ex::LinePlot top;
+  top.title = "MPC walk seen from above (world frame)";
+  top.x_label = "x [m]";
+  top.y_label = "y [m]";
+  ex::Series com{"CoM (plant)", {}, {}, false, "#d62728", 2.0};
+  ex::Series zmp{"ZMP (commanded)", {}, {}, false, "#ff7f0e", 2.0};
+  ex::Series feet{"footsteps (ankles)", {}, {}, true, "#2ca02c", 1.0};
+  for (const mpc::MpcWalkFrame& f : frames) {
+    com.x.push_back(f.com_world.x());
+    com.y.push_back(f.com_world.y());
+    zmp.x.push_back(f.zmp_world.x());
+    zmp.y.push_back(f.zmp_world.y());
+  }
+  for (const mpc::MpcFootstep& f : result->footsteps) {
+    feet.x.push_back(f.ankle_world.x());
+    feet.y.push_back(f.ankle_world.y());
+  }
+  top.series = {feet, zmp, com};
+  ex::LinePlot x;
+  x.title = "MPC walk, x over time";
+  x.x_label = "time [s]";
+  x.y_label = "x [m]";
+  ex::Series cx{"CoM (plant)", {}, {}, false, "#d62728", 2.0};
+  ex::Series zx{"ZMP (commanded)", {}, {}, false, "#ff7f0e", 2.0};
+  for (const mpc::MpcWalkFrame& f : frames) {
+    cx.x.push_back(f.time);
+    cx.y.push_back(f.com_world.x());
+    zx.x.push_back(f.time);
+    zx.y.push_back(f.zmp_world.x());
+  }
+  x.series = {zx, cx};
+  for (const sim::Push& p : walk.pushes) x.markers.push_back({p.time, "push", "red"});
+  bool rendered = gnuplot.has_value();
+  for (const auto& [plot, stem] : {std::pair{&top, "top"}, std::pair{&x, "x"}}) {
+    auto r = ex::renderPlot(*plot, out, stem, gnuplot);
+    if (!r) return fail(app, r.error(), kExitFailure);
+    rendered = rendered && r->rendered;
+  }
+  std::printf(
+      "walk (lipm, mpc): %d steps, %d solves (%d failed), %s, mean solve %.1f us, max %.1f us\n",
+      s.steps, s.solves, s.failed_solves,
+      s.fell ? ("FELL at " + std::to_string(s.fall_time) + " s").c_str() : "no fall",
+      s.mean_solve_time_s * 1e6, s.max_solve_time_s * 1e6);
+  std::printf("wrote %s/: log.csv, summary.json, top, x plots%s\n", out.c_str(),
+              rendered ? "" : " (PNG skipped: no gnuplot)");
+  return kExitOk;
+}
+
+}  // namespace
+#endif
+
 Command addWalkCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "walk",
@@ -87,6 +219,7 @@ Command addWalkCommand(CLI::App& parent) {
       "pushes; writes log.csv, plots and summary.json");
   struct Options {
     std::string plant = "lipm";
+    std::string controller = "preview";
     std::string speed = "0.1,0,0";
     double duration = 10.0;
     double stop = -1.0;
@@ -104,6 +237,10 @@ Command addWalkCommand(CLI::App& parent) {
   };
   auto o = std::make_shared<Options>();
   app->add_option("--plant", o->plant, "the plant: lipm")->capture_default_str();
+  app->add_option("--controller", o->controller,
+                  "preview (the walking engine) or mpc (the MPC baseline with automatic footstep "
+                  "placement, straight walking, docs/mpc.md)")
+      ->capture_default_str();
   app->add_option("--speed", o->speed, "request vx,vy,vtheta (m/s, m/s, rad/s), robot frame")
       ->capture_default_str()
       ->type_name("VX,VY,VT");
@@ -160,10 +297,22 @@ Command addWalkCommand(CLI::App& parent) {
         options.com_noise_std.setConstant(o->com_noise);
         options.zmp_noise_std.setConstant(o->zmp_noise);
         if (auto e = ex::validate(options)) return fail(*app, *e, kExitUsage);
+        if (o->controller != "preview" && o->controller != "mpc") {
+          return fail(*app, "--controller = '" + o->controller + "': must be preview or mpc",
+                      kExitUsage);
+        }
         const fs::path robot_file = o->robot.empty() ? defaultRobotFile() : fs::path(o->robot);
         auto robot = config::loadRobotDescription(robot_file);
         if (!robot) return fail(*app, robot.error(), kExitUsage);
 
+        if (o->controller == "mpc") {
+#ifdef RSTEP_HAVE_MPC
+          return runMpcWalkCommand(*app, options, *robot, o->out);
+#else
+          return fail(*app, "--controller = 'mpc': this build has no MPC (RSTEP_BUILD_MPC=OFF)",
+                      kExitUsage);
+#endif
+        }
         EngineParameters parameters;
         if (!o->config.empty()) {
           auto loaded = config::loadEngineParameters(o->config);

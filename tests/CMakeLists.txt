@@ -34,6 +34,9 @@ if(RSTEP_BUILD_APP)
   target_compile_definitions(test_experiments PRIVATE RSTEP_BINARY="$<TARGET_FILE:rstep>"
                                                       RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_experiments rstep)
+  if(TARGET rstep_mpc_walk)
+    target_compile_definitions(test_experiments PRIVATE RSTEP_HAVE_MPC=1)
+  endif()
 endif()
 
 # Robot description, kinematics (walking-engine issue).

@@ -487,7 +487,8 @@ TEST(CliWalk, BadArgumentsExitTwoAndWriteNothing) {
       {"--plant moon", "--plant"},
       {"--robot /nonexistent.yaml", "nonexistent"},
       {"--delay 99", "--delay"},
-      {"--config /nonexistent.yaml", "nonexistent"}};
+      {"--config /nonexistent.yaml", "nonexistent"},
+      {"--controller fuzzy", "--controller"}};
   for (const auto& [args, named] : cases) {
     const Outcome r = rstep("walk " + args + " --out " + quote(out));
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
@@ -495,5 +496,26 @@ TEST(CliWalk, BadArgumentsExitTwoAndWriteNothing) {
     EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
   }
 }
+
+#ifdef RSTEP_HAVE_MPC
+TEST(CliWalk, TheMpcWalksTheSamePlantFromTheSameRequest) {
+  TempDir dir;
+  const Outcome r =
+      rstep("walk --controller mpc --duration 6 --push 3:-8,0 --out " + quote(dir.path() / "mpc"),
+            kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string summary = readFile(dir.path() / "mpc" / "summary.json");
+  for (const char* key : {"\"controller\": \"mpc\"", "\"fell\": false",
+                          "\"steps\":", "\"modified_steps\": null", "\"solves\": 60"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  EXPECT_TRUE(fs::exists(dir.path() / "mpc" / "log.csv"));
+  const Outcome turning =
+      rstep("walk --controller mpc --speed 0.1,0,0.3 --out " + quote(dir.path() / "t"));
+  EXPECT_EQ(turning.exit_code, 2);
+  EXPECT_NE(turning.err.find("straight"), std::string::npos) << turning.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "t"));
+}
+#endif
 
 }  // namespace
