@@ -153,16 +153,9 @@ Expected<EngineParameters> parseEngineParameters(std::string_view yaml, std::str
 }
 
 Expected<EngineParameters> loadEngineParameters(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int code = errno;
-    return Error{"file", path.string(),
-                 std::string("must be a readable file (") +
-                     (code ? std::strerror(code) : "cannot open") + ")"};
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseEngineParameters(text.str(), path.string());
+  auto text = detail::readTextFile(path);
+  if (!text) return text.error();
+  return parseEngineParameters(*text, path.string());
 }
 
 }  // namespace rstep::config

@@ -128,16 +128,7 @@ YAML::Node nodeOf(const YAML::Node& root, const std::string& name) {
 Expected<RobotDescription> parseRobotDescription(std::string_view yaml, std::string_view source) {
   const Source src(source);
   YAML::Node root;
-  try {
-    root.reset(YAML::Load(std::string(yaml)));
-  } catch (const YAML::Exception& e) {
-    std::string where(source);
-    if (!e.mark.is_null()) {
-      where += " line " + std::to_string(e.mark.line + 1) + ", column " +
-               std::to_string(e.mark.column + 1);
-    }
-    return Error{"file", where, "must be valid YAML (" + e.msg + ")"};
-  }
+  if (auto e = detail::loadYaml(yaml, source, root)) return *e;
   try {
     RobotDescription description = readDescription(MapReader(src, root, ""));
     if (auto e = validate(description)) {
@@ -154,17 +145,9 @@ Expected<RobotDescription> parseRobotDescription(std::string_view yaml, std::str
 }
 
 Expected<RobotDescription> loadRobotDescription(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int code = errno;
-    return Error{"file", path.string(),
-                 std::string("must be a readable file (") +
-                     (code ? std::strerror(code) : "cannot open") + ")"};
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Error{"file", path.string(), "must be a readable file (read error)"};
-  return parseRobotDescription(text.str(), path.string());
+  auto text = detail::readTextFile(path);
+  if (!text) return text.error();
+  return parseRobotDescription(*text, path.string());
 }
 
 }  // namespace rstep::config

@@ -5,9 +5,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -225,6 +230,21 @@ inline std::optional<Error> loadYaml(std::string_view yaml, std::string_view sou
     return Error{"file", where, "must be valid YAML (" + e.msg + ")"};
   }
   return std::nullopt;
+}
+
+/// The whole file as text, or the error naming it and the system's reason.
+inline Expected<std::string> readTextFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int code = errno;
+    return Error{"file", path.string(),
+                 std::string("must be a readable file (") +
+                     (code ? std::strerror(code) : "cannot open") + ")"};
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return Error{"file", path.string(), "must be a readable file (read error)"};
+  return text.str();
 }
 
 }  // namespace rstep::config::detail

@@ -88,6 +88,7 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
 
   WalkResult result;
   result.options = options;
+  result.foot = description.feet.outline;
   const double dt = parameters.preview.dt;
   const auto frames = static_cast<std::int64_t>(std::llround(options.duration / dt));
   result.rows.reserve(static_cast<std::size_t>(frames));
@@ -312,7 +313,7 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
   top.height = 700;
   for (const Footstep& f : result.footsteps) {
     // Sole outline of every landing (final, modified position).
-    const FootOutline& o = WalkingParameters{}.foot;
+    const FootOutline& o = result.foot;
     const double sg = sign(f.side);
     Series s;
     s.title = "";

@@ -65,6 +65,7 @@ struct WalkResult {
   WalkOptions options;
   std::vector<WalkRow> rows;
   std::vector<Footstep> footsteps;  ///< every landing of the run (final positions), in order
+  FootOutline foot;                 ///< the robot's sole outline (for the plots)
   WalkSummary summary;
 };
 
