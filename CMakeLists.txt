@@ -13,6 +13,9 @@ option(RSTEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RSTEP_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(RSTEP_BUILD_APP "Build the rstep command-line program and the experiments" ON)
 option(RSTEP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Declared here, before app/ reads them: the program compiles its MPC commands only with the MPC.
+option(RSTEP_BUILD_MPC "Build rstep_mpc (MPC baseline, active-set QP solver)" ON)
+option(RSTEP_BUILD_MUJOCO "Build rstep_mujoco (the Nao in MuJoCo)" ON)
 
 if(RSTEP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -43,13 +46,11 @@ endif()
 
 # The MPC baseline with automatic footstep placement (Herdt et al. 2010) and its QP solver;
 # depends on the core (and the LIPM plant for walking).
-option(RSTEP_BUILD_MPC "Build rstep_mpc (MPC baseline, active-set QP solver)" ON)
 if(RSTEP_BUILD_APP AND RSTEP_BUILD_MPC AND EXISTS ${PROJECT_SOURCE_DIR}/mpc/CMakeLists.txt)
   add_subdirectory(mpc)
 endif()
 
 # The simulated Nao in MuJoCo 2.2.2 (libmujoco-dev); depends on the core.
-option(RSTEP_BUILD_MUJOCO "Build rstep_mujoco (the Nao in MuJoCo)" ON)
 if(RSTEP_BUILD_APP AND RSTEP_BUILD_MUJOCO AND EXISTS ${PROJECT_SOURCE_DIR}/sim/mujoco/CMakeLists.txt)
   add_subdirectory(sim/mujoco)
 endif()
