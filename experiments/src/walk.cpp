@@ -177,7 +177,6 @@ std::string walkSummaryJson(const WalkResult& result) {
   average.add("vx", s.average_speed.x())
       .add("vy", s.average_speed.y())
       .add("vtheta", s.average_speed.z());
-  std::vector<std::string> pushes;
   JsonObject json;
   json.add("plant", jsonString("lipm"))
       .add("fell", s.fell ? "true" : "false")
