@@ -36,6 +36,10 @@ std::optional<Error> validate(const SensorParameters& p) {
     return Error{"sensors.pivot", std::to_string(static_cast<int>(p.pivot)),
                  "must be support_foot or under_com"};
   }
+  if (p.tilt_source != TiltSource::kTorso && p.tilt_source != TiltSource::kSupportSole) {
+    return Error{"sensors.tilt_source", std::to_string(static_cast<int>(p.tilt_source)),
+                 "must be torso or support_sole"};
+  }
   if (auto e = positive("sensors.control_period", p.control_period, "s")) return e;
   if (auto e = positive("sensors.max_joint_angle", p.max_joint_angle, "rad")) return e;
   if (!std::isfinite(p.max_body_angle) || p.max_body_angle <= 0.0 ||

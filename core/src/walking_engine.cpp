@@ -226,6 +226,7 @@ struct WalkingEngine::Impl {
                        JointAngles& angles, Eigen::Vector3d& torso_world) noexcept;
   void armAngles(const std::array<Eigen::Isometry3d, kSideCount>& sole_in_torso,
                  JointAngles& angles) const noexcept;
+  [[nodiscard]] Eigen::Vector2d supportSoleTilt(const SensorFrame& sensor_frame) const noexcept;
   [[nodiscard]] bool ikVeto(const Footstep& landing, const Footstep& support, int axis,
                             double amount) const noexcept;
   void setVetoes(int count, const std::array<AxisMeasurement, 2>* measurement) noexcept;
@@ -435,6 +436,35 @@ void WalkingEngine::Impl::armAngles(const std::array<Eigen::Isometry3d, kSideCou
   }
 }
 
+Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(const SensorFrame& sensor_frame) const noexcept {
+  // The sole that carries more of the weight (FSRs; the planned support foot when neither reads
+  // a valid load), its z axis in the torso's heading frame: Ry(pitch) Rx(roll) R_torso_sole e_z
+  // from the measured leg angles; then the (roll, pitch) that tilt e_z onto it, in the
+  // convention of bodyRotation(). Invalid inputs are passed through for the sensor processor's
+  // checks (body angles) or keep the IMU's angles (joint angles).
+  const Eigen::Vector2d& imu = sensor_frame.body_angle;
+  if (!imu.allFinite()) return imu;
+  std::array<double, kSideCount> load{};
+  for (std::size_t side = 0; side < kSideCount; ++side) {
+    for (double f : sensor_frame.fsr_force[side]) {
+      if (!std::isfinite(f) || f < 0.0) {
+        load[side] = -1.0;
+        break;
+      }
+      load[side] += f;
+    }
+  }
+  Side side = context.loaded[index(Side::kLeft)] ? Side::kLeft : Side::kRight;
+  if (load[0] > 0.0 || load[1] > 0.0) side = load[0] >= load[1] ? Side::kLeft : Side::kRight;
+  const LegAngles leg = legAngles(sensor_frame.joint_angles, side);
+  for (double q : leg) {
+    if (!std::isfinite(q)) return imu;
+  }
+  const Eigen::Vector3d z =
+      bodyRotation(imu) * kinematics.soleInTorso(side, leg).linear() * Eigen::Vector3d::UnitZ();
+  return {std::atan2(-z.y(), std::hypot(z.x(), z.z())), std::atan2(z.x(), z.z())};
+}
+
 bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& support, int axis,
                                  double amount) const noexcept {
   // The landing pose (moved by `amount`) and its support foot, torso above their midpoint at
@@ -557,7 +587,13 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   }
 
   // 3. Sensors: compared with what was commanded for this frame.
-  sensors.process(sensor_frame, context, measured);
+  if (p.sensors.tilt_source == TiltSource::kSupportSole) {
+    SensorFrame tilted = sensor_frame;
+    tilted.body_angle = supportSoleTilt(sensor_frame);
+    sensors.process(tilted, context, measured);
+  } else {
+    sensors.process(sensor_frame, context, measured);
+  }
   // A CoP without a foot that should carry weight is biased towards the other foot: the
   // observer is better off without it (open loop on the ZMP channel this frame).
   if (measured.has(kZmpPartial)) measured.zmp_valid = false;

@@ -56,6 +56,7 @@ orientation:
 sensors:
   delay_frames: 3       # frames (rstep walk sets it to its --delay)
   pivot: support_foot   # support_foot | under_com
+  tilt_source: torso    # torso (IMU angles) | support_sole (IMU + leg kinematics)
   control_period: 0.01  # s
   max_joint_angle: 3.141592653589793      # rad
   max_body_angle: 1.5707963267948966      # rad

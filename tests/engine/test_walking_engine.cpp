@@ -374,3 +374,49 @@ TEST(WalkingEngine, CoordinateConversionPutsTheCommandedCoMOnTarget) {
 
 }  // namespace
 }  // namespace rstep
+
+namespace rstep {
+namespace {
+
+/// The tilt the engine used this frame, for a standing robot whose sensors read `angles`
+/// (equal loads on both feet) and the IMU angles `imu`.
+Eigen::Vector2d tiltUsed(TiltSource source, const JointAngles& angles,
+                         const Eigen::Vector2d& imu) {
+  EngineParameters parameters;
+  parameters.sensors.tilt_source = source;
+  auto engine = WalkingEngine::create(test::naoV5(), parameters);
+  EXPECT_TRUE(engine.hasValue());
+  SensorFrame frame;
+  frame.joint_angles = angles;
+  frame.body_angle = imu;
+  for (auto& foot : frame.fsr_force) foot.fill(6.5);
+  engine->step(WalkRequest{}, frame);
+  return engine->signals().body_angle;
+}
+
+TEST(WalkingEngine, SupportSoleTiltSeesTheRobotTippingNotTheTorsoBendingOverItsLegs) {
+  auto engine = WalkingEngine::create(test::naoV5(), EngineParameters{});
+  ASSERT_TRUE(engine.hasValue());
+  const JointAngles standing = engine->standingPose();
+  const Eigen::Vector2d imu{0.04, -0.03};
+  // The paper's source: the IMU's angles as they are.
+  EXPECT_TRUE(tiltUsed(TiltSource::kTorso, standing, imu).isApprox(imu, 1e-12));
+  // Soles parallel to the torso's horizontal (the standing pose): the sole's tilt is the IMU's.
+  EXPECT_LT((tiltUsed(TiltSource::kSupportSole, standing, imu) - imu).norm(), 1e-3);
+  // Ankles bent by 0.03 rad with the torso upright: the soles are tilted by 0.03 rad.
+  JointAngles bent = standing;
+  for (Joint j : {Joint::kLAnklePitch, Joint::kRAnklePitch}) bent[index(j)] += 0.03;
+  const Eigen::Vector2d sole = tiltUsed(TiltSource::kSupportSole, bent, Eigen::Vector2d::Zero());
+  EXPECT_NEAR(std::abs(sole.y()), 0.03, 1e-4);
+  EXPECT_NEAR(sole.x(), 0.0, 1e-4);
+  // The torso tilted by exactly that against flat feet (servo compliance, not tipping): no tilt.
+  EXPECT_LT(tiltUsed(TiltSource::kSupportSole, bent, -sole).norm(), 1e-3);
+  // A non-finite joint angle keeps the IMU's angles.
+  JointAngles broken = standing;
+  broken[index(Joint::kLKneePitch)] = std::nan("");
+  broken[index(Joint::kRKneePitch)] = std::nan("");
+  EXPECT_TRUE(tiltUsed(TiltSource::kSupportSole, broken, imu).allFinite());
+}
+
+}  // namespace
+}  // namespace rstep

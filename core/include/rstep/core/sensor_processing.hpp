@@ -68,11 +68,22 @@ enum class ComPivot : std::uint8_t {
   kUnderCom,     ///< the ground point under the target CoM (the authors' robot code)
 };
 
+/// Which tilt the measured CoM (Fig. 1) and the orientation controller use.
+enum class TiltSource : std::uint8_t {
+  kTorso,        ///< the IMU's body angles as they are (the paper)
+  /// The support sole's tilt: the IMU's body angles composed with the leg's forward kinematics
+  /// of the measured joint angles (an rstep addition, docs/sensors.md). Compliant or lagging
+  /// joints tilt the torso against the legs without the robot tipping; this tilt only shows
+  /// the robot rotating about its foot, which is what Fig. 1 models.
+  kSupportSole,
+};
+
 /// docs/sensors.md has the table (name, unit, default, range).
 struct SensorParameters {
   static constexpr int kMaxDelay = 32;  ///< capacity of the target history [frames]
   int delay_frames = 3;                 ///< sensor delay d, 0..kMaxDelay [frames]
   ComPivot pivot = ComPivot::kSupportFoot;
+  TiltSource tilt_source = TiltSource::kTorso;
   double control_period = 0.01;                    ///< [s], > 0 (timestamp fallback)
   double max_joint_angle = std::numbers::pi;       ///< [rad], > 0
   double max_body_angle = 0.5 * std::numbers::pi;  ///< [rad], in (0, pi]; beyond: lying down

@@ -1,0 +1,11 @@
+# The walking engine's parameters for the simulated Nao in MuJoCo (rstep walk --plant mujoco,
+# rstep experiment push|pendulum|beam): the library defaults (default.yaml) except the keys
+# below. The same file serves every MuJoCo experiment. docs/engine.md ("On the simulated Nao")
+# says how these were found and what they do and do not achieve.
+preview:
+  qe: 0.4               # the authors' robot code (algorithm.md section 8) instead of 10
+  qx: 0.8               # idem, instead of 1e-10
+  ql: [1.0, 1.0, 1.0]   # observer state weights: the published example's, not 1000 on c'
+  ro: [1.0e4, 1.0e4]    # observer measurement weights: a slow observer (see docs/engine.md)
+sensors:
+  tilt_source: support_sole   # the sole's tilt (IMU + measured leg angles), not the torso's
