@@ -15,8 +15,6 @@ namespace rstep::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 Command addExperimentTimingCommand(CLI::App& experiment) {
   struct Options {
     std::string out = "out/timing";
@@ -60,22 +58,6 @@ Command addExperimentTimingCommand(CLI::App& experiment) {
                         o->out.c_str(),
                         outputs->plots_rendered ? "" : " (PNG skipped: no gnuplot)");
             return static_cast<int>(kExitOk);
-          }};
-}
-
-}  // namespace
-
-Command addExperimentCommand(CLI::App& parent) {
-  CLI::App* app = parent.add_subcommand(
-      "experiment", "The paper's experiments, one sub-command each (now: timing).");
-  app->require_subcommand(1);
-  // Sibling experiments register here (or move this function to its own cmd_experiment.cpp).
-  std::vector<Command> experiments{addExperimentTimingCommand(*app)};
-  return {app, [experiments] {
-            for (const Command& c : experiments) {
-              if (c.app->parsed()) return c.run();
-            }
-            return static_cast<int>(kExitUsage);
           }};
 }
 

@@ -1,8 +1,10 @@
 // rstep walk: the walking engine in closed loop with a plant (the 3D-LIPM robot), from a speed
 // request, with pushes; log.csv, plots and summary.json (docs/commands.md).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,6 +16,9 @@
 #include "rstep/experiments/walk.hpp"
 #ifdef RSTEP_HAVE_MPC
 #include "rstep/mpc/mpc_walk.hpp"
+#endif
+#ifdef RSTEP_HAVE_MUJOCO
+#include "rstep/experiments/mujoco_walk.hpp"
 #endif
 
 namespace rstep::app {
@@ -27,9 +32,6 @@ fs::path defaultRobotFile() {
   return fs::path(RSTEP_SOURCE_DIR) / relative;
 }
 
-namespace {
-
-/// Comma-separated numbers, exactly `count` of them (or between min and max).
 Expected<std::vector<double>> parseNumbers(const std::string& text, const std::string& what,
                                            std::size_t min_count, std::size_t max_count) {
   std::vector<double> values;
@@ -53,8 +55,6 @@ Expected<std::vector<double>> parseNumbers(const std::string& text, const std::s
   }
   return values;
 }
-
-}  // namespace
 
 Expected<sim::Push> parsePush(const std::string& text, double default_duration) {
   // T:FX,FY[:DUR]: a force (FX, FY) [N] on the body over DUR [s] from time T [s].
@@ -212,11 +212,131 @@ int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
 }  // namespace
 #endif
 
+#ifdef RSTEP_HAVE_MUJOCO
+namespace {
+
+/// The command-line options of the MuJoCo plant only.
+struct MujocoFlags {
+  std::string video;
+  std::string pendulum;  ///< T[:MOMENTUM]
+  double pendulum_azimuth_deg = 180;
+  std::string beam;  ///< X[,Y[,YAW]]
+  double beam_length = 1.0;
+  ex::MujocoSensorNoise noise;
+};
+
+/// `rstep walk --plant mujoco`: the walking engine in closed loop with the MuJoCo Nao.
+int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool delay_given,
+                         const MujocoFlags& flags, const RobotDescription& robot,
+                         EngineParameters parameters, const std::string& out) {
+  if (walk.com_noise_std.any() || walk.zmp_noise_std.any()) {
+    return fail(app,
+                "--com-noise and --zmp-noise are the LIPM plant's: with --plant mujoco use "
+                "--joint-noise, --body-angle-noise, --gyro-noise, --accelerometer-noise, "
+                "--fsr-noise",
+                kExitUsage);
+  }
+  ex::MujocoWalkOptions options;
+  options.speed = walk.speed;
+  options.duration = walk.duration;
+  options.start_time = walk.start_time;
+  options.stop_time = walk.stop_time;
+  for (const sim::Push& p : walk.pushes) {
+    // --push T:FX,FY[:DUR]: a force pulse on the torso (world frame).
+    options.pushes.push_back({p.time, Eigen::Vector3d(p.value.x(), p.value.y(), 0.0), p.duration});
+  }
+  options.reactive = walk.reactive;
+  options.observer = walk.observer;
+  options.seed = walk.seed;
+  options.noise = flags.noise;
+  if (delay_given) parameters.sensors.delay_frames = walk.delay_frames;
+  if (!flags.pendulum.empty()) {
+    // T[:MOMENTUM]: release time [s], bob momentum at the hit [N s].
+    const std::size_t colon = flags.pendulum.find(':');
+    auto time = parseNumbers(flags.pendulum.substr(0, colon), "--pendulum time", 1, 1);
+    if (!time) return fail(app, time.error(), kExitUsage);
+    mujoco::PendulumRelease release;
+    release.time = (*time)[0];
+    if (colon != std::string::npos) {
+      auto momentum = parseNumbers(flags.pendulum.substr(colon + 1), "--pendulum momentum", 1, 1);
+      if (!momentum) return fail(app, momentum.error(), kExitUsage);
+      release.momentum = (*momentum)[0];
+    }
+    if (!std::isfinite(flags.pendulum_azimuth_deg) || std::abs(flags.pendulum_azimuth_deg) > 360) {
+      return fail(app,
+                  "--pendulum-azimuth = " + formatValue(flags.pendulum_azimuth_deg) +
+                      ": must be in [-360, 360] (deg)",
+                  kExitUsage);
+    }
+    release.azimuth =
+        std::remainder(flags.pendulum_azimuth_deg * std::numbers::pi / 180.0, 2 * std::numbers::pi);
+    options.pendulum = release;
+  }
+  if (!flags.beam.empty()) {
+    auto beam = parseNumbers(flags.beam, "--beam", 1, 3);
+    if (!beam) return fail(app, beam.error(), kExitUsage);
+    mujoco::BeamOptions b;
+    b.center_world = {(*beam)[0], beam->size() > 1 ? (*beam)[1] : 0.0};
+    b.yaw = beam->size() > 2 ? (*beam)[2] : 0.0;
+    b.length = flags.beam_length;
+    options.beam = b;
+  }
+  if (!flags.video.empty()) {
+    if (auto why = videoUnavailable("--video", flags.video, "rstep walk --plant mujoco ...")) {
+      return fail(app, *why, kExitUsage);
+    }
+    options.video = flags.video;
+  }
+  // Every check before anything runs or is written.
+  auto so = ex::simulationOptions(ex::walkParameters(parameters, options), options);
+  if (!so) {
+    const Error& e = so.error();
+    if (e.parameter.rfind("mujoco.pendulum_release", 0) == 0) {
+      return fail(app, "--pendulum = '" + flags.pendulum + "': " + e.message(), kExitUsage);
+    }
+    return fail(app, e, kExitUsage);
+  }
+  auto result = ex::runMujocoWalk(robot, parameters, options);
+  if (!result) {
+    const bool video = result.error().parameter.rfind("mujoco.video", 0) == 0;
+    return fail(app, result.error(), video ? kExitFailure : kExitUsage);
+  }
+  auto outputs = ex::writeMujocoWalkOutputs(*result, out, findGnuplotOrWarn());
+  if (!outputs) return fail(app, outputs.error(), kExitFailure);
+  const ex::MujocoWalkSummary& ms = result->summary;
+  const ex::WalkSummary& s = ms.walk;
+  std::printf(
+      "walk (mujoco): %.2f s, %d steps, %lld modified, %s, max tilt %.3f rad, average speed "
+      "(%.3f, %.3f, %.3f)\n",
+      s.duration, s.steps, static_cast<long long>(s.modified_steps),
+      ex::describeFall(s, ms.fall_body).c_str(), ms.max_tilt, s.average_speed.x(),
+      s.average_speed.y(), s.average_speed.z());
+  for (const std::string& p : ms.pushes) std::printf("  push: %s\n", p.c_str());
+  if (options.pendulum) {
+    std::printf("  pendulum: released at %.3f s, %s\n", options.pendulum->time,
+                ms.pendulum.hit_time
+                    ? ("hit at " + formatValue(*ms.pendulum.hit_time) + " s with " +
+                       formatValue(ms.pendulum.momentum_at_hit) + " N s (impulse " +
+                       formatValue(ms.pendulum.impulse_on_robot) + " N s)")
+                          .c_str()
+                    : "no hit");
+  }
+  if (options.video) {
+    std::printf("  video: %s (%d frames)\n", options.video->c_str(), ms.video_frames);
+  }
+  std::printf("wrote %s/: log.csv, summary.json, top, x, y plots%s\n", out.c_str(),
+              outputs->plots_rendered ? "" : " (PNG skipped: no gnuplot)");
+  return kExitOk;
+}
+
+}  // namespace
+#endif
+
 Command addWalkCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "walk",
-      "Walk in closed loop on a plant (the 3D-LIPM robot) from a speed request, with "
-      "pushes; writes log.csv, plots and summary.json");
+      "Walk in closed loop on a plant (the 3D-LIPM robot, or the Nao in MuJoCo) from a speed "
+      "request, with pushes; writes log.csv, plots and summary.json");
   struct Options {
     std::string plant = "lipm";
     std::string controller = "preview";
@@ -234,9 +354,17 @@ Command addWalkCommand(CLI::App& parent) {
     std::string robot;
     std::string config;
     std::string out = "out/walk";
+#ifdef RSTEP_HAVE_MUJOCO
+    MujocoFlags mujoco;
+#endif
   };
   auto o = std::make_shared<Options>();
+#ifdef RSTEP_HAVE_MUJOCO
+  app->add_option("--plant", o->plant, "the plant: lipm or mujoco (the Nao in MuJoCo 2.2.2)")
+      ->capture_default_str();
+#else
   app->add_option("--plant", o->plant, "the plant: lipm")->capture_default_str();
+#endif
   app->add_option("--controller", o->controller,
                   "preview (the walking engine) or mpc (the MPC baseline with automatic footstep "
                   "placement, straight walking, docs/mpc.md)")
@@ -256,8 +384,11 @@ Command addWalkCommand(CLI::App& parent) {
   app->add_flag("--no-reactive", o->no_reactive, "switch reactive stepping (Algorithm 1) off");
   app->add_flag("--no-observer", o->no_observer, "run the observer open loop (no sensor feedback)");
   app->add_option("--seed", o->seed, "seed of the sensor noise")->capture_default_str();
-  app->add_option("--delay", o->delay, "sensor delay (frames), compensated by the engine")
-      ->capture_default_str();
+  CLI::Option* delay =
+      app->add_option("--delay", o->delay,
+                      "sensor delay (frames), compensated by the engine (mujoco: default the "
+                      "engine's sensors.delay_frames)")
+          ->capture_default_str();
   app->add_option("--com-noise", o->com_noise, "CoM measurement noise, std (m)")
       ->capture_default_str();
   app->add_option("--zmp-noise", o->zmp_noise, "ZMP measurement noise, std (m)")
@@ -271,14 +402,63 @@ Command addWalkCommand(CLI::App& parent) {
   app->add_option("--out", o->out, "output directory (created)")
       ->capture_default_str()
       ->type_name("DIR");
+#ifdef RSTEP_HAVE_MUJOCO
+  MujocoFlags& mf = o->mujoco;
+  app->add_option("--video", mf.video,
+                  "mujoco: render the run into this MP4 (needs an X display: run under "
+                  "`xvfb-run -a`, and ffmpeg)")
+      ->type_name("FILE.mp4");
+  app->add_option("--pendulum", mf.pendulum,
+                  "mujoco: release the pendulum (1 kg, 0.5 m) at T (s) to hit the chest with "
+                  "MOMENTUM (N s, default 1.13)")
+      ->type_name("T[:MOMENTUM]");
+  app->add_option("--pendulum-azimuth", mf.pendulum_azimuth_deg,
+                  "mujoco: direction of the bob's velocity (deg; 180: from the front)")
+      ->capture_default_str();
+  app->add_option("--beam", mf.beam,
+                  "mujoco: a 5 mm x 5 mm beam on the floor, centre X,Y (m) and YAW (rad) of its "
+                  "axis from world y (default Y = 0, YAW = 0: across the path)")
+      ->type_name("X[,Y[,YAW]]");
+  app->add_option("--beam-length", mf.beam_length, "mujoco: length of the beam (m)")
+      ->capture_default_str();
+  app->add_option("--joint-noise", mf.noise.joint, "mujoco: encoder noise, std (rad)")
+      ->capture_default_str();
+  app->add_option("--body-angle-noise", mf.noise.body_angle, "mujoco: body angle noise, std (rad)")
+      ->capture_default_str();
+  app->add_option("--gyro-noise", mf.noise.gyro, "mujoco: gyro noise, std (rad/s)")
+      ->capture_default_str();
+  app->add_option("--accelerometer-noise", mf.noise.accelerometer,
+                  "mujoco: accelerometer noise, std (m/s^2)")
+      ->capture_default_str();
+  app->add_option("--fsr-noise", mf.noise.fsr, "mujoco: FSR noise, std per FSR (N)")
+      ->capture_default_str();
+#endif
   return {
-      app, [app, o]() -> int {
+      app, [app, o, delay]() -> int {
+#ifdef RSTEP_HAVE_MUJOCO
+        const bool mujoco_plant = o->plant == "mujoco";
+        if (o->plant != "lipm" && !mujoco_plant) {
+          return fail(*app, "--plant = '" + o->plant + "': must be lipm or mujoco", kExitUsage);
+        }
+        const MujocoFlags& m = o->mujoco;
+        if (!mujoco_plant && (!m.video.empty() || !m.pendulum.empty() || !m.beam.empty())) {
+          return fail(*app, "--video, --pendulum and --beam need --plant mujoco", kExitUsage);
+        }
+        if (mujoco_plant && o->controller != "preview") {
+          return fail(*app,
+                      "--controller = '" + o->controller +
+                          "': --plant mujoco runs the preview walking engine only",
+                      kExitUsage);
+        }
+#else
+        (void)delay;
         if (o->plant != "lipm") {
           return fail(*app,
                       "--plant = '" + o->plant + "': must be lipm (the MuJoCo plant is " +
                           "not available in this build)",
                       kExitUsage);
         }
+#endif
         ex::WalkOptions options;
         auto speed = parseNumbers(o->speed, "--speed", 3, 3);
         if (!speed) return fail(*app, speed.error(), kExitUsage);
@@ -319,6 +499,12 @@ Command addWalkCommand(CLI::App& parent) {
           if (!loaded) return fail(*app, loaded.error(), kExitUsage);
           parameters = *loaded;
         }
+#ifdef RSTEP_HAVE_MUJOCO
+        if (mujoco_plant) {
+          return runMujocoWalkCommand(*app, options, delay->count() > 0, m, *robot, parameters,
+                                      o->out);
+        }
+#endif
         auto result = ex::runLipmWalk(*robot, parameters, options);
         if (!result) return fail(*app, result.error(), kExitUsage);
         auto outputs = ex::writeWalkOutputs(*result, o->out, findGnuplotOrWarn());

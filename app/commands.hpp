@@ -7,10 +7,12 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "rstep/core/expected.hpp"
 #include "rstep/core/preview_gains.hpp"
 #include "rstep/experiments/lipm_example_output.hpp"
+#include "rstep/sim/lipm_plant.hpp"
 
 namespace rstep::app {
 
@@ -31,8 +33,24 @@ Command addGainsCommand(CLI::App& parent);
 Command addLipmExampleCommand(CLI::App& parent);
 Command addDemoCommand(CLI::App& parent);
 Command addWalkCommand(CLI::App& parent);
-/// `rstep experiment <name>` (now: timing, app/cmd_timing.cpp; built with rstep_mpc).
+/// `rstep experiment <name>` (app/cmd_experiment.cpp): timing (app/cmd_timing.cpp, built with
+/// rstep_mpc), push, pendulum and beam (app/cmd_experiment_trials.cpp, built with
+/// rstep_mujoco_experiments).
 Command addExperimentCommand(CLI::App& parent);
+Command addExperimentTimingCommand(CLI::App& experiment);
+std::vector<Command> addTrialExperimentCommands(CLI::App& experiment);
+
+/// Comma-separated numbers, between min_count and max_count of them; the error names `what`.
+Expected<std::vector<double>> parseNumbers(const std::string& text, const std::string& what,
+                                           std::size_t min_count, std::size_t max_count);
+/// --push T:FX,FY[:DUR]: a force (world frame) from T for DUR (default_duration when not given).
+Expected<sim::Push> parsePush(const std::string& text, double default_duration);
+
+/// Why a video cannot be rendered here (no X display: DISPLAY unset; no ffmpeg on PATH), as a
+/// message naming `flag` = `value` and saying what to do (`xvfb-run -a <example>`); nothing
+/// when it can.
+std::optional<std::string> videoUnavailable(const std::string& flag, const std::string& value,
+                                            const std::string& example);
 
 /// Prints "rstep <command>: <message>" on one line to stderr and returns `code`.
 int fail(const CLI::App& command, const std::string& message, int code);

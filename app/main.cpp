@@ -33,7 +33,7 @@ int run(int argc, char** argv) {
   app.footer("Every flag, output and exit code: docs/commands.md");
   std::vector<Command> commands{addGainsCommand(app), addLipmExampleCommand(app),
                                 addDemoCommand(app), addWalkCommand(app)};
-#ifdef RSTEP_HAVE_MPC
+#ifdef RSTEP_HAVE_EXPERIMENT
   commands.push_back(addExperimentCommand(app));
 #endif
   try {

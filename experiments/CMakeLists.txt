@@ -9,3 +9,20 @@ add_library(rstep::experiments ALIAS rstep_experiments)
 target_include_directories(rstep_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rstep_experiments PUBLIC rstep::core rstep::sim)
 target_compile_options(rstep_experiments PRIVATE ${RSTEP_WARNINGS})
+target_sources(rstep_experiments PRIVATE src/trial_statistics.cpp)
+
+# rstep_mujoco_experiments: the walk and the trial experiments on the MuJoCo Nao. Depends on
+# rstep::experiments, rstep::mujoco and the core (never the reverse). rstep_mujoco is defined
+# later (the root adds sim/mujoco after experiments/), so this tests the condition under which
+# the root adds it; the link names are resolved when the build is generated.
+if(RSTEP_BUILD_MUJOCO AND EXISTS ${PROJECT_SOURCE_DIR}/sim/mujoco/CMakeLists.txt)
+  find_package(Threads REQUIRED)
+  add_library(rstep_mujoco_experiments
+    src/mujoco_walk.cpp
+    src/mujoco_experiment.cpp
+  )
+  add_library(rstep::mujoco_experiments ALIAS rstep_mujoco_experiments)
+  target_link_libraries(rstep_mujoco_experiments PUBLIC rstep::experiments rstep::mujoco
+                                                        rstep::core PRIVATE Threads::Threads)
+  target_compile_options(rstep_mujoco_experiments PRIVATE ${RSTEP_WARNINGS})
+endif()

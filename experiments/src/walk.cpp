@@ -93,24 +93,13 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
   const auto frames = static_cast<std::int64_t>(std::llround(options.duration / dt));
   result.rows.reserve(static_cast<std::size_t>(frames));
   robot->reset(*engine);
-
-  WalkSummary& s = result.summary;
-  std::int64_t last_landing_id = -1;
   double fall_end = -1;
-  Eigen::Vector2d walk_start_com = Eigen::Vector2d::Zero();
-  double walk_start_yaw = 0;
-  double walk_start = -1;
+
+  WalkSummaryTracker tracker;
   for (std::int64_t k = 0; k < frames; ++k) {
     const double t = static_cast<double>(k) * dt;
-    WalkRequest request;
-    const bool walking =
-        t >= options.start_time && (options.stop_time < 0 || t < options.stop_time);
-    request.walk = walking;
-    if (walking) {
-      request.vx = options.speed.x();
-      request.vy = options.speed.y();
-      request.vtheta = options.speed.z();
-    }
+    const WalkRequest request =
+        walkRequestAt(options.speed, options.start_time, options.stop_time, t);
     // The plant's state of frame k (aligned with the signals of frame k), then one period.
     WalkRow row;
     row.com_true = robot->plant().com();
@@ -118,41 +107,15 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
     row.zmp_true = robot->plant().zmp();
     const JointCommand& command = engine->step(request, robot->sensors());
     robot->advance(*engine);
-    const EngineSignals& sig = engine->signals();
-    row.signals = sig;
+    row.signals = engine->signals();
     row.zmp_outside = robot->plant().zmpOutside();
     row.capture_outside = robot->plant().capturePointOutside();
     row.fell = robot->plant().fell();
     row.joints = command.angles;
     result.rows.push_back(row);
+    tracker.observe(*engine, row, t, dt, request.walk);
 
-    // Touchdowns: a new landing entry begins.
-    const Stance stance = engine->plan().stanceAt(sig.frame);
-    if (stance.step != nullptr && stance.step->landing && stance.step->begin_frame == sig.frame &&
-        stance.step->id != last_landing_id) {
-      last_landing_id = stance.step->id;
-      ++s.steps;
-      result.footsteps.push_back(*stance.step);
-    }
-    if (walking && walk_start < 0 && sig.state == WalkState::kWalking) {
-      walk_start = t;
-      walk_start_com = row.com_true;
-      walk_start_yaw = 0.5 * (sig.foot[0].yaw_world + sig.foot[1].yaw_world);
-    }
-    if (walk_start >= 0 && walking && !row.fell && t > walk_start) {
-      const double span = t - walk_start;
-      const double yaw = 0.5 * (sig.foot[0].yaw_world + sig.foot[1].yaw_world);
-      s.average_speed = {(row.com_true.x() - walk_start_com.x()) / span,
-                         (row.com_true.y() - walk_start_com.y()) / span,
-                         (yaw - walk_start_yaw) / span};
-    }
-    if (!row.fell) {
-      // p of xh[k+1] against its target p_ref[k+1].
-      s.max_zmp_error = std::max(s.max_zmp_error, (sig.zmp_command - sig.zmp_reference).norm());
-      s.max_com_error = std::max(s.max_com_error, (sig.com_observed - row.com_true).norm());
-    }
-    if ((sig.flags & kEngineIkClamped) != 0) ++s.ik_clamped_frames;
-    if ((sig.flags & kEngineNonFinite) != 0) ++s.nonfinite_frames;
+    WalkSummary& s = tracker.summary;
     if (row.fell && !s.fell) {
       s.fell = true;
       s.fall_time = robot->plant().fallTime();
@@ -161,24 +124,77 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
                           : "capture_point_outside";
       fall_end = t + 1.0;
     }
-    s.duration = t + dt;
     if (fall_end >= 0 && t >= fall_end) break;
   }
-  s.modified_steps = engine->signals().modified_steps;
+  tracker.finish(*engine);
+  result.summary = tracker.summary;
+  result.footsteps = std::move(tracker.footsteps);
   return result;
 }
 
-std::string walkSummaryJson(const WalkResult& result) {
-  const WalkSummary& s = result.summary;
-  const WalkOptions& o = result.options;
+WalkRequest walkRequestAt(const Eigen::Vector3d& speed, double start_time, double stop_time,
+                          double t) {
+  WalkRequest request;
+  request.walk = t >= start_time && (stop_time < 0 || t < stop_time);
+  if (request.walk) {
+    request.vx = speed.x();
+    request.vy = speed.y();
+    request.vtheta = speed.z();
+  }
+  return request;
+}
+
+void WalkSummaryTracker::observe(const WalkingEngine& engine, const WalkRow& row, double t,
+                                 double dt, bool walking) {
+  const EngineSignals& sig = row.signals;
+  WalkSummary& s = summary;
+  // Touchdowns: a new landing entry begins.
+  const Stance stance = engine.plan().stanceAt(sig.frame);
+  if (stance.step != nullptr && stance.step->landing && stance.step->begin_frame == sig.frame &&
+      stance.step->id != last_landing_id_) {
+    last_landing_id_ = stance.step->id;
+    ++s.steps;
+    footsteps.push_back(*stance.step);
+  }
+  if (walking && walk_start_ < 0 && sig.state == WalkState::kWalking) {
+    walk_start_ = t;
+    walk_start_com_ = row.com_true;
+    walk_start_yaw_ = 0.5 * (sig.foot[0].yaw_world + sig.foot[1].yaw_world);
+  }
+  if (walk_start_ >= 0 && walking && !row.fell && t > walk_start_) {
+    const double span = t - walk_start_;
+    const double yaw = 0.5 * (sig.foot[0].yaw_world + sig.foot[1].yaw_world);
+    s.average_speed = {(row.com_true.x() - walk_start_com_.x()) / span,
+                       (row.com_true.y() - walk_start_com_.y()) / span,
+                       (yaw - walk_start_yaw_) / span};
+  }
+  if (!row.fell) {
+    // p of xh[k+1] against its target p_ref[k+1].
+    s.max_zmp_error = std::max(s.max_zmp_error, (sig.zmp_command - sig.zmp_reference).norm());
+    s.max_com_error = std::max(s.max_com_error, (sig.com_observed - row.com_true).norm());
+  }
+  if ((sig.flags & kEngineIkClamped) != 0) ++s.ik_clamped_frames;
+  if ((sig.flags & kEngineNonFinite) != 0) ++s.nonfinite_frames;
+  s.duration = t + dt;
+}
+
+void WalkSummaryTracker::finish(const WalkingEngine& engine) {
+  summary.modified_steps = engine.signals().modified_steps;
+}
+
+JsonObject walkSummaryObject(const WalkSummary& s, std::string_view plant,
+                             const Eigen::Vector3d& requested_speed, bool reactive, bool observer,
+                             std::uint64_t seed, std::size_t pushes) {
   JsonObject speed;
-  speed.add("vx", o.speed.x()).add("vy", o.speed.y()).add("vtheta", o.speed.z());
+  speed.add("vx", requested_speed.x())
+      .add("vy", requested_speed.y())
+      .add("vtheta", requested_speed.z());
   JsonObject average;
   average.add("vx", s.average_speed.x())
       .add("vy", s.average_speed.y())
       .add("vtheta", s.average_speed.z());
   JsonObject json;
-  json.add("plant", jsonString("lipm"))
+  json.add("plant", jsonString(plant))
       .add("fell", s.fell ? "true" : "false")
       .add("fall_time", s.fell ? jsonNumber(s.fall_time) : "null")
       .add("fall_reason", s.fell ? jsonString(s.fall_reason) : "null")
@@ -189,22 +205,25 @@ std::string walkSummaryJson(const WalkResult& result) {
       .add("max_com_error", s.max_com_error)
       .add("requested_speed", speed.text(4))
       .add("average_speed", average.text(4))
-      .add("reactive", o.reactive ? "true" : "false")
-      .add("observer", o.observer ? "true" : "false")
-      .add("seed", static_cast<double>(o.seed))
-      .add("pushes", static_cast<double>(o.pushes.size()))
+      .add("reactive", reactive ? "true" : "false")
+      .add("observer", observer ? "true" : "false")
+      .add("seed", static_cast<double>(seed))
+      .add("pushes", static_cast<double>(pushes))
       .add("ik_clamped_frames", static_cast<double>(s.ik_clamped_frames))
       .add("nonfinite_frames", static_cast<double>(s.nonfinite_frames));
-  return json.text() + "\n";
+  return json;
 }
 
-Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::filesystem::path& dir,
-                                       const std::optional<std::filesystem::path>& gnuplot) {
-  if (auto e = createOutputDirectory(dir)) return *e;
-  WalkOutputs outputs;
-  const std::vector<WalkRow>& rows = result.rows;
+std::string walkSummaryJson(const WalkResult& result) {
+  const WalkOptions& o = result.options;
+  return walkSummaryObject(result.summary, "lipm", o.speed, o.reactive, o.observer, o.seed,
+                           o.pushes.size())
+             .text() +
+         "\n";
+}
 
-  // log.csv: one row a frame, every signal.
+std::vector<Column> walkLogColumns(std::span<const WalkRow> rows,
+                                   std::span<const RowColumn> plant) {
   std::vector<Column> columns;
   const auto add = [&](const std::string& name, const std::function<double(const WalkRow&)>& f) {
     Column c{name, {}};
@@ -275,18 +294,22 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
   add("sensor_flags", [](const WalkRow& r) { return static_cast<double>(r.signals.sensor_flags); });
   add("controller_status",
       [](const WalkRow& r) { return static_cast<double>(r.signals.controller_status); });
-  add("zmp_outside", [](const WalkRow& r) { return r.zmp_outside; });
-  add("capture_outside", [](const WalkRow& r) { return r.capture_outside; });
+  for (const RowColumn& p : plant) {
+    Column c{p.name, {}};
+    c.values.reserve(rows.size());
+    for (std::size_t r = 0; r < rows.size(); ++r) c.values.push_back(p.value(r));
+    columns.push_back(std::move(c));
+  }
   add("fell", [](const WalkRow& r) { return r.fell ? 1.0 : 0.0; });
   for (std::size_t j = 0; j < kJointCount; ++j) {
     add("q_" + std::string(kJointNames[j]), [j](const WalkRow& r) { return r.joints[j]; });
   }
-  if (auto e = writeCsv(dir / "log.csv", columns)) return *e;
-  outputs.files.push_back(dir / "log.csv");
-  if (auto e = writeTextFile(dir / "summary.json", walkSummaryJson(result))) return *e;
-  outputs.files.push_back(dir / "summary.json");
+  return columns;
+}
 
-  // Plots.
+std::vector<LinePlot> walkPlots(std::span<const WalkRow> rows, std::span<const Footstep> footsteps,
+                                const FootOutline& foot, const std::vector<Marker>& markers) {
+  const char* axes = "xy";
   const auto series = [&](const std::string& title, const std::function<double(const WalkRow&)>& fx,
                           const std::function<double(const WalkRow&)>& fy, const std::string& color,
                           bool dashed) {
@@ -294,25 +317,23 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
     s.title = title;
     s.color = color;
     s.dashed = dashed;
+    s.x.reserve(rows.size());
+    s.y.reserve(rows.size());
     for (const WalkRow& r : rows) {
       s.x.push_back(fx(r));
       s.y.push_back(fy(r));
     }
     return s;
   };
-  std::vector<Marker> markers;
-  for (const sim::Push& p : result.options.pushes) markers.push_back({p.time, "push", "red"});
-  if (result.summary.fell) markers.push_back({result.summary.fall_time, "fall", "black"});
-
   LinePlot top;
   top.title = "Seen from above: feet, ZMP and CoM (world frame)";
   top.x_label = "x [m]";
   top.y_label = "y [m]";
   top.width = 1000;
   top.height = 700;
-  for (const Footstep& f : result.footsteps) {
+  for (const Footstep& f : footsteps) {
     // Sole outline of every landing (final, modified position).
-    const FootOutline& o = result.foot;
+    const FootOutline& o = foot;
     const double sg = sign(f.side);
     Series s;
     s.title = "";
@@ -367,15 +388,41 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
         [i](const WalkRow& r) { return r.com_true(i); }, "black", false));
     plots.push_back(std::move(p));
   }
+  return plots;
+}
+
+Expected<WalkOutputs> writeWalkFiles(const std::filesystem::path& dir, std::span<const Column> log,
+                                     const std::string& summary_json,
+                                     const std::vector<LinePlot>& plots,
+                                     const std::optional<std::filesystem::path>& gnuplot) {
+  if (auto e = createOutputDirectory(dir)) return *e;
+  WalkOutputs outputs;
+  if (auto e = writeCsv(dir / "log.csv", log)) return *e;
+  outputs.files.push_back(dir / "log.csv");
+  if (auto e = writeTextFile(dir / "summary.json", summary_json)) return *e;
+  outputs.files.push_back(dir / "summary.json");
   const char* stems[] = {"top", "x", "y"};
   outputs.plots_rendered = gnuplot.has_value();
-  for (std::size_t i = 0; i < plots.size(); ++i) {
+  for (std::size_t i = 0; i < plots.size() && i < 3; ++i) {
     auto rendered = renderPlot(plots[i], dir, stems[i], gnuplot);
     if (!rendered) return rendered.error();
     outputs.files.push_back(rendered->rendered ? rendered->png : rendered->script);
     outputs.plots_rendered = outputs.plots_rendered && rendered->rendered;
   }
   return outputs;
+}
+
+Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::filesystem::path& dir,
+                                       const std::optional<std::filesystem::path>& gnuplot) {
+  const std::vector<WalkRow>& rows = result.rows;
+  const std::vector<RowColumn> plant{
+      {"zmp_outside", [&rows](std::size_t i) { return rows[i].zmp_outside; }},
+      {"capture_outside", [&rows](std::size_t i) { return rows[i].capture_outside; }}};
+  std::vector<Marker> markers;
+  for (const sim::Push& p : result.options.pushes) markers.push_back({p.time, "push", "red"});
+  if (result.summary.fell) markers.push_back({result.summary.fall_time, "fall", "black"});
+  return writeWalkFiles(dir, walkLogColumns(rows, plant), walkSummaryJson(result),
+                        walkPlots(rows, result.footsteps, result.foot, markers), gnuplot);
 }
 
 }  // namespace rstep::experiments

@@ -5,13 +5,16 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "rstep/core/expected.hpp"
 #include "rstep/core/robot_description.hpp"
 #include "rstep/core/walking_engine.hpp"
+#include "rstep/experiments/report.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 
 namespace rstep::experiments {
@@ -84,5 +87,59 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
 
 /// summary.json's text.
 std::string walkSummaryJson(const WalkResult& result);
+
+// ---------------------------------------------------------------------------------------------
+// Shared by the walks on every plant (the LIPM robot here, the MuJoCo Nao in mujoco_walk.hpp).
+
+/// The request of time t: walk at `speed` over [start_time, stop_time) (stop_time < 0: never),
+/// stand otherwise.
+WalkRequest walkRequestAt(const Eigen::Vector3d& speed, double start_time, double stop_time,
+                          double t);
+
+/// Accumulates a WalkSummary frame by frame (touchdowns, average speed over the walking part,
+/// the largest errors before a fall, flagged frames). The fall itself is the plant's to set.
+class WalkSummaryTracker {
+ public:
+  /// After engine.step() of the frame at time t (dt the control period), with its row (the
+  /// plant's true state of that frame; row.fell: the plant has fallen by the end of it).
+  void observe(const WalkingEngine& engine, const WalkRow& row, double t, double dt, bool walking);
+  /// At the end of the run.
+  void finish(const WalkingEngine& engine);
+
+  WalkSummary summary;
+  std::vector<Footstep> footsteps;  ///< every landing, in order
+
+ private:
+  std::int64_t last_landing_id_ = -1;
+  Eigen::Vector2d walk_start_com_ = Eigen::Vector2d::Zero();
+  double walk_start_yaw_ = 0;
+  double walk_start_ = -1;
+};
+
+/// A plant's own log.csv column: name and the value of row i.
+struct RowColumn {
+  std::string name;
+  std::function<double(std::size_t)> value;
+};
+
+/// log.csv's columns: the engine's signals and the true state of every row, then `plant`'s
+/// columns, then fell and the 26 commanded joint angles q_<Joint>.
+std::vector<Column> walkLogColumns(std::span<const WalkRow> rows, std::span<const RowColumn> plant);
+
+/// The top view (feet, reference and true ZMP, CoM) and the x and y plots over time, with
+/// `markers` (pushes, fall) on the latter.
+std::vector<LinePlot> walkPlots(std::span<const WalkRow> rows, std::span<const Footstep> footsteps,
+                                const FootOutline& foot, const std::vector<Marker>& markers);
+
+/// Writes log.csv, summary.json and the plots (top, x, y) in `dir` (created).
+Expected<WalkOutputs> writeWalkFiles(const std::filesystem::path& dir, std::span<const Column> log,
+                                     const std::string& summary_json,
+                                     const std::vector<LinePlot>& plots,
+                                     const std::optional<std::filesystem::path>& gnuplot);
+
+/// summary.json's members common to every plant, in order (the plant adds its own after).
+JsonObject walkSummaryObject(const WalkSummary& summary, std::string_view plant,
+                             const Eigen::Vector3d& requested_speed, bool reactive, bool observer,
+                             std::uint64_t seed, std::size_t pushes);
 
 }  // namespace rstep::experiments

@@ -1,0 +1,48 @@
+// rstep experiment <name>: the parent of the paper's experiments, one sub-command each: timing
+// (section VI-B, app/cmd_timing.cpp, with the MPC baseline) and push, pendulum, beam (sections
+// VI-C to VI-E on the MuJoCo Nao, app/cmd_experiment_trials.cpp). docs/commands.md.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace rstep::app {
+
+Command addExperimentCommand(CLI::App& parent) {
+  std::vector<std::string> names;
+#ifdef RSTEP_HAVE_MPC
+  names.push_back("timing");
+#endif
+#ifdef RSTEP_HAVE_MUJOCO
+  names.insert(names.end(), {"push", "pendulum", "beam"});
+#endif
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  CLI::App* app = parent.add_subcommand(
+      "experiment", "The paper's experiments, one sub-command each (" + list + ").");
+  // An unknown name is refused by run() below with the list of names (not by CLI11, whose
+  // message would not say what is allowed).
+  app->require_subcommand(0, 1);
+  app->allow_extras();
+  std::vector<Command> experiments;
+#ifdef RSTEP_HAVE_MPC
+  experiments.push_back(addExperimentTimingCommand(*app));
+#endif
+#ifdef RSTEP_HAVE_MUJOCO
+  for (Command& c : addTrialExperimentCommands(*app)) experiments.push_back(std::move(c));
+#endif
+  return {app, [app, experiments, list] {
+            for (const Command& c : experiments) {
+              if (c.app->parsed()) return c.run();
+            }
+            const std::vector<std::string> extras = app->remaining();
+            if (extras.empty()) {
+              return fail(*app, "an experiment is required: one of " + list, kExitUsage);
+            }
+            return fail(*app, "experiment = '" + extras.front() + "': must be one of " + list,
+                        kExitUsage);
+          }};
+}
+
+}  // namespace rstep::app

@@ -1,0 +1,569 @@
+// The trial experiments on the MuJoCo Nao (mujoco_experiment.hpp).
+#include "rstep/experiments/mujoco_experiment.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <thread>
+#include <utility>
+
+#include "rstep/experiments/report.hpp"
+#include "rstep/experiments/trial_statistics.hpp"
+
+namespace rstep::experiments {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Error optionError(const std::string& name, double value, const std::string& allowed) {
+  return Error{name, formatValue(value), allowed};
+}
+
+std::optional<Error> checkRange(const std::string& name, double value, double lo, double hi,
+                                bool open_lo, const std::string& unit) {
+  if (!std::isfinite(value) || value < lo || value > hi || (open_lo && value == lo)) {
+    return optionError(name, value,
+                       std::string("must be in ") + (open_lo ? "(" : "[") + formatValue(lo) + ", " +
+                           formatValue(hi) + "] (" + unit + ")");
+  }
+  return std::nullopt;
+}
+
+// SplitMix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
+std::uint64_t splitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// The seed of trial `index`: a function of (seed, index) only.
+std::uint64_t trialSeed(std::uint64_t seed, int index) {
+  return splitMix64(splitMix64(seed) ^ static_cast<std::uint64_t>(index));
+}
+
+// A uniform number in [0, 1) from 53 bits of the trial's generator (portable, unlike
+// std::uniform_real_distribution).
+double uniform01(std::uint64_t seed) {
+  std::mt19937_64 generator(seed);
+  return static_cast<double>(generator() >> 11) * 0x1.0p-53;
+}
+
+std::string csvNumber(double value) { return std::isfinite(value) ? formatExact(value) : ""; }
+
+std::string percent(double rate) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f %%", 100.0 * rate);
+  return buffer;
+}
+
+}  // namespace
+
+const char* trialExperimentName(TrialExperiment experiment) {
+  switch (experiment) {
+    case TrialExperiment::kPush:
+      return "push";
+    case TrialExperiment::kPendulum:
+      return "pendulum";
+    case TrialExperiment::kBeam:
+      return "beam";
+  }
+  return "";
+}
+
+std::optional<TrialExperiment> parseTrialExperiment(const std::string& name) {
+  for (TrialExperiment e :
+       {TrialExperiment::kPush, TrialExperiment::kPendulum, TrialExperiment::kBeam}) {
+    if (name == trialExperimentName(e)) return e;
+  }
+  return std::nullopt;
+}
+
+const char* beamLayoutName(BeamLayout layout) {
+  return layout == BeamLayout::kOneFoot ? "one-foot" : "both-feet";
+}
+
+std::vector<TrialConfiguration> trialConfigurations(TrialExperiment experiment) {
+  std::vector<TrialConfiguration> c{{"reactive", true, true}, {"no_reactive", false, true}};
+  if (experiment == TrialExperiment::kBeam) c.push_back({"no_observer", true, false});
+  return c;
+}
+
+TrialExperimentOptions resolveDefaults(const TrialExperimentOptions& options,
+                                       const EngineParameters& parameters) {
+  TrialExperimentOptions o = options;
+  if (!o.trials) {
+    o.trials = o.experiment == TrialExperiment::kPendulum ? 30 : 10;
+  }
+  if (!o.window) o.window = 2.0 * parameters.walking.step_duration;
+  const bool one_foot = o.beam_layout == BeamLayout::kOneFoot;
+  if (o.beam_length <= 0 && std::isfinite(o.beam_length)) o.beam_length = one_foot ? 0.06 : 1.0;
+  if (std::isnan(o.beam_y)) o.beam_y = one_foot ? parameters.walking.lateral_distance : 0.0;
+  if (!o.duration) {
+    switch (o.experiment) {
+      case TrialExperiment::kPush:
+        o.duration = o.push_time + *o.window + 3.5;
+        break;
+      case TrialExperiment::kPendulum:
+        o.duration = o.pendulum_time + *o.window + 4.0;
+        break;
+      case TrialExperiment::kBeam: {
+        const double farthest = o.beam_x + *o.window * o.beam_speed;
+        o.duration = o.beam_speed > 0 ? 0.5 + (farthest + 0.2) / o.beam_speed + 3.0 : 10.0;
+        o.duration = std::min(*o.duration, 3600.0);
+        break;
+      }
+    }
+  }
+  return o;
+}
+
+MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, double* draw) {
+  const std::vector<TrialConfiguration> configurations = trialConfigurations(o.experiment);
+  const TrialConfiguration& c =
+      configurations[static_cast<std::size_t>(index) % configurations.size()];
+  const std::uint64_t seed = trialSeed(o.seed, index);
+  const double u = uniform01(seed);
+  if (draw != nullptr) *draw = u;
+  const double window = o.window.value_or(0.5);
+  MujocoWalkOptions w;
+  w.duration = o.duration.value_or(10.0);
+  w.reactive = c.reactive;
+  w.observer = c.observer;
+  w.seed = seed;
+  w.noise = o.noise;
+  w.log = false;
+  switch (o.experiment) {
+    case TrialExperiment::kPush: {
+      w.speed = {o.push_speed, 0.0, 0.0};
+      mujoco::Push p;
+      p.start = o.push_time + u * window;
+      p.force_world = o.push_force * Eigen::Vector3d(std::cos(o.push_azimuth_deg * kDeg),
+                                                     std::sin(o.push_azimuth_deg * kDeg), 0.0);
+      p.duration = o.push_duration;
+      w.pushes = {p};
+      break;
+    }
+    case TrialExperiment::kPendulum: {
+      w.speed = Eigen::Vector3d::Zero();  // walking in place
+      mujoco::PendulumRelease r;
+      r.time = o.pendulum_time + u * window;
+      r.momentum = o.pendulum_momentum;
+      r.azimuth = std::remainder(o.pendulum_azimuth_deg * kDeg, 2.0 * std::numbers::pi);
+      w.pendulum = r;
+      break;
+    }
+    case TrialExperiment::kBeam: {
+      w.speed = {o.beam_speed, 0.0, 0.0};
+      mujoco::BeamOptions b;
+      b.center_world = {o.beam_x + u * window * o.beam_speed, o.beam_y};
+      b.length = o.beam_length;
+      w.beam = b;
+      break;
+    }
+  }
+  return w;
+}
+
+std::optional<Error> validate(const TrialExperimentOptions& in,
+                              const EngineParameters& parameters) {
+  if (in.trials && (*in.trials < 1 || *in.trials > 10000)) {
+    return optionError("--trials", *in.trials,
+                       "must be an integer in [1, 10000] (per configuration)");
+  }
+  if (in.jobs < 1 || in.jobs > 64) {
+    return optionError("--jobs", in.jobs, "must be an integer in [1, 64] (threads)");
+  }
+  if (in.duration) {
+    if (auto e = checkRange("--duration", *in.duration, 0, 3600, true, "s")) return e;
+  }
+  if (in.window) {
+    if (auto e = checkRange("--window", *in.window, 0, 10, false, "s")) return e;
+  }
+  if (auto e = validate(parameters)) return e;
+  const TrialExperimentOptions o = resolveDefaults(in, parameters);
+  const double window = *o.window;
+  const double duration = *o.duration;
+  switch (o.experiment) {
+    case TrialExperiment::kPush:
+      if (auto e = checkRange("--speed", o.push_speed, -1, 1, false, "m/s")) return e;
+      if (auto e = checkRange("--push-force", o.push_force, 0, 1000, true, "N")) return e;
+      if (auto e = checkRange("--push-duration", o.push_duration, 0, 10, true, "s")) return e;
+      if (auto e = checkRange("--azimuth", o.push_azimuth_deg, -360, 360, false, "deg")) return e;
+      if (auto e = checkRange("--time", o.push_time, 0, std::max(0.0, duration - window), false,
+                              "s: the latest push, time + --window, must start within "
+                              "--duration = " +
+                                  formatValue(duration) + " s")) {
+        return e;
+      }
+      break;
+    case TrialExperiment::kPendulum:
+      if (auto e = checkRange("--azimuth", o.pendulum_azimuth_deg, -360, 360, false, "deg")) {
+        return e;
+      }
+      if (auto e = checkRange("--time", o.pendulum_time, 0, std::max(0.0, duration - window), false,
+                              "s: the latest release, time + --window, must be within "
+                              "--duration = " +
+                                  formatValue(duration) + " s")) {
+        return e;
+      }
+      if (!std::isfinite(o.pendulum_momentum) || o.pendulum_momentum <= 0) {
+        return optionError("--momentum", o.pendulum_momentum, "must be > 0 (N s)");
+      }
+      break;
+    case TrialExperiment::kBeam:
+      if (auto e = checkRange("--speed", o.beam_speed, 0, 1, true, "m/s")) return e;
+      if (auto e = checkRange("--beam-x", o.beam_x, 0, 10, false, "m")) return e;
+      if (auto e = checkRange("--beam-length", o.beam_length, 0, 10, true, "m")) return e;
+      if (auto e = checkRange("--beam-y", o.beam_y, -10, 10, false, "m")) return e;
+      break;
+  }
+  // What the simulation checks itself (e.g. the pendulum's largest momentum), for the first
+  // trial of every configuration (the others differ only in their draw).
+  const int configurations = static_cast<int>(trialConfigurations(o.experiment).size());
+  for (int i = 0; i < configurations; ++i) {
+    const MujocoWalkOptions walk = trialWalkOptions(o, i);
+    auto so = simulationOptions(walkParameters(parameters, walk), walk);
+    if (!so) {
+      const Error& e = so.error();
+      if (e.parameter == "mujoco.pendulum_release.momentum") {
+        return Error{"--momentum", e.value, e.allowed};
+      }
+      return e;
+    }
+  }
+  return std::nullopt;
+}
+
+Expected<TrialExperimentResult> runTrialExperiment(const RobotDescription& description,
+                                                   const EngineParameters& parameters,
+                                                   const TrialExperimentOptions& options,
+                                                   const TrialProgress& progress) {
+  if (auto e = validate(options, parameters)) return *e;
+  TrialExperimentResult result;
+  result.options = resolveDefaults(options, parameters);
+  result.configurations = trialConfigurations(options.experiment);
+  const TrialExperimentOptions& o = result.options;
+  const int n = static_cast<int>(result.configurations.size());
+  const int total = *o.trials * n;
+  result.trials.resize(static_cast<std::size_t>(total));
+
+  std::mutex mutex;  // guards finished, first_error and the progress callback
+  int finished = 0;
+  std::optional<Error> first_error;
+  std::atomic<bool> failed{false};
+  // One trial: its walk, its summary (and for the first of each configuration, its log).
+  const auto run = [&](int index, bool with_video) {
+    TrialResult trial;
+    trial.index = index;
+    trial.configuration = index % n;
+    MujocoWalkOptions walk = trialWalkOptions(o, index, &trial.draw);
+    trial.seed = walk.seed;
+    walk.log = index < n;
+    if (with_video) {
+      trial.video =
+          *o.video_dir /
+          ("video_" + result.configurations[static_cast<std::size_t>(trial.configuration)].name +
+           ".mp4");
+      walk.video = trial.video;
+    }
+    auto walked = runMujocoWalk(description, parameters, walk);
+    if (!walked) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!first_error) first_error = walked.error();
+      failed = true;
+      return;
+    }
+    trial.summary = walked->summary;
+    const MujocoWalkSummary& s = trial.summary;
+    trial.disturbance_time = kNaN;
+    trial.hit_time = kNaN;
+    trial.momentum_at_hit = kNaN;
+    trial.azimuth_deg = kNaN;
+    trial.beam_x = kNaN;
+    trial.beam_y = kNaN;
+    trial.impulse = kNaN;
+    if (!walk.pushes.empty()) {
+      trial.disturbance_time = walk.pushes.front().start;
+      trial.hit_time = walk.pushes.front().start;
+      trial.impulse = s.applied_impulse_world.norm();
+      const Eigen::Vector3d& j = s.applied_impulse_world;
+      trial.azimuth_deg = std::atan2(j.y(), j.x()) / kDeg;
+    }
+    if (walk.pendulum) {
+      trial.disturbance_time = walk.pendulum->time;
+      if (s.pendulum.hit_time) trial.hit_time = *s.pendulum.hit_time;
+      trial.impulse = s.pendulum.impulse_on_robot;
+      trial.momentum_at_hit = s.pendulum.momentum_at_hit;
+      trial.azimuth_deg = walk.pendulum->azimuth / kDeg;
+    }
+    if (walk.beam) {
+      trial.beam_x = walk.beam->center_world.x();
+      trial.beam_y = walk.beam->center_world.y();
+    }
+    if (walk.log) trial.log = std::move(walked).value();
+    const std::lock_guard<std::mutex> lock(mutex);
+    result.trials[static_cast<std::size_t>(index)] = std::move(trial);
+    ++finished;
+    if (progress) progress(result.trials[static_cast<std::size_t>(index)], finished, total);
+  };
+
+  // Workers take the trials in index order; with a video, the first trial of each
+  // configuration renders on this thread (OpenGL through GLFW: one thread) meanwhile.
+  const bool video = o.video_dir.has_value();
+  std::atomic<int> next{video ? n : 0};
+  const auto worker = [&] {
+    for (int i = next++; i < total && !failed; i = next++) run(i, false);
+  };
+  std::vector<std::thread> threads;
+  threads.reserve(static_cast<std::size_t>(o.jobs));
+  for (int j = 0; j < o.jobs; ++j) threads.emplace_back(worker);
+  if (video) {
+    for (int i = 0; i < std::min(n, total) && !failed; ++i) run(i, true);
+  }
+  for (std::thread& t : threads) t.join();
+  if (first_error) return *first_error;
+
+  for (int c = 0; c < n; ++c) {
+    ConfigurationOutcome outcome;
+    outcome.configuration = result.configurations[static_cast<std::size_t>(c)];
+    for (const TrialResult& t : result.trials) {
+      if (t.configuration != c) continue;
+      ++outcome.trials;
+      if (t.summary.walk.fell) ++outcome.falls;
+    }
+    outcome.fall_rate_ci95 = wilsonInterval(outcome.falls, outcome.trials);
+    result.outcomes.push_back(outcome);
+  }
+  // Configurations 0 and 1 are reactive and no_reactive in every experiment.
+  result.fisher_p = fisherExactTwoSided(result.outcomes[0].falls, result.outcomes[0].trials,
+                                        result.outcomes[1].falls, result.outcomes[1].trials);
+  return result;
+}
+
+std::string trialsCsv(const TrialExperimentResult& result) {
+  std::string text =
+      "index,configuration,seed,draw,disturbance_time,hit_time,impulse,momentum_at_hit,"
+      "azimuth_deg,beam_x,beam_y,fell,fall_time,fall_reason,fall_body,steps,modified_steps,"
+      "max_tilt,average_speed_x,duration\n";
+  for (const TrialResult& t : result.trials) {
+    const WalkSummary& w = t.summary.walk;
+    const std::string fields[] = {
+        std::to_string(t.index),
+        result.configurations[static_cast<std::size_t>(t.configuration)].name,
+        std::to_string(t.seed),
+        csvNumber(t.draw),
+        csvNumber(t.disturbance_time),
+        csvNumber(t.hit_time),
+        csvNumber(t.impulse),
+        csvNumber(t.momentum_at_hit),
+        csvNumber(t.azimuth_deg),
+        csvNumber(t.beam_x),
+        csvNumber(t.beam_y),
+        w.fell ? "1" : "0",
+        w.fell ? csvNumber(w.fall_time) : "",
+        w.fell ? w.fall_reason : "",
+        w.fell ? t.summary.fall_body : "",
+        std::to_string(w.steps),
+        std::to_string(w.modified_steps),
+        csvNumber(t.summary.max_tilt),
+        csvNumber(w.average_speed.x()),
+        csvNumber(w.duration)};
+    for (std::size_t i = 0; i < std::size(fields); ++i) {
+      text += (i ? "," : "") + fields[i];
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+std::string resultsJson(const TrialExperimentResult& result) {
+  std::string configurations = "[";
+  for (std::size_t i = 0; i < result.outcomes.size(); ++i) {
+    const ConfigurationOutcome& c = result.outcomes[i];
+    configurations +=
+        std::string(i ? ", " : "") + "{\"name\": " + jsonString(c.configuration.name) +
+        ", \"trials\": " + std::to_string(c.trials) + ", \"falls\": " + std::to_string(c.falls) +
+        ", \"fall_rate_ci95\": " + jsonArray(std::span<const double>(c.fall_rate_ci95)) + "}";
+  }
+  configurations += "]";
+  JsonObject json;
+  json.add("experiment", jsonString(trialExperimentName(result.options.experiment)))
+      .add("configurations", configurations)
+      .add("fisher_p", result.fisher_p);
+  return json.text() + "\n";
+}
+
+namespace {
+
+std::string setupText(const TrialExperimentOptions& o) {
+  char buffer[600];
+  const double window = o.window.value_or(0);
+  switch (o.experiment) {
+    case TrialExperiment::kPush:
+      std::snprintf(buffer, sizeof buffer,
+                    "Walking at vx = %.3g m/s; a force of %.4g N for %.4g s (%.4g N s) on the "
+                    "torso towards azimuth %.4g deg (180: from the front), starting at a time "
+                    "drawn per trial in [%.4g, %.4g) s (one step cycle).",
+                    o.push_speed, o.push_force, o.push_duration, o.push_force * o.push_duration,
+                    o.push_azimuth_deg, o.push_time, o.push_time + window);
+      break;
+    case TrialExperiment::kPendulum:
+      std::snprintf(buffer, sizeof buffer,
+                    "Walking in place; a pendulum (1 kg bob, 0.5 m) released at a time drawn "
+                    "per trial in [%.4g, %.4g) s hits the chest with %.4g N s from azimuth "
+                    "%.4g deg (180: from the front).",
+                    o.pendulum_time, o.pendulum_time + window, o.pendulum_momentum,
+                    o.pendulum_azimuth_deg);
+      break;
+    case TrialExperiment::kBeam:
+      std::snprintf(buffer, sizeof buffer,
+                    "Walking at vx = %.3g m/s towards a 5 mm x 5 mm beam lying across the path "
+                    "(layout %s: %.3g m long, centre y = %.3g m), its centre x drawn per trial "
+                    "in [%.4g, %.4g) m (one step cycle of walking).",
+                    o.beam_speed, beamLayoutName(o.beam_layout), o.beam_length, o.beam_y, o.beam_x,
+                    o.beam_x + window * o.beam_speed);
+      break;
+  }
+  return buffer;
+}
+
+// What the paper reports for the experiment (../shared/docs/simulation.md), per configuration.
+std::string paperOutcome(TrialExperiment e, BeamLayout layout, const std::string& name) {
+  switch (e) {
+    case TrialExperiment::kPush:
+      return name == "reactive" ? "recovers (one trial, simulation)"
+                                : "falls at once (one trial, simulation)";
+    case TrialExperiment::kPendulum:
+      return name == "reactive" ? "0/30" : "11/30";
+    case TrialExperiment::kBeam:
+      if (layout == BeamLayout::kOneFoot) {
+        return name == "no_observer" ? "10/10" : (name == "reactive" ? "0/10" : "-");
+      }
+      return name == "no_reactive" ? "every trial"
+                                   : (name == "reactive" ? "none (steps back)" : "-");
+  }
+  return "-";
+}
+
+}  // namespace
+
+std::string resultsMarkdown(const TrialExperimentResult& result, bool plots_rendered) {
+  const TrialExperimentOptions& o = result.options;
+  MarkdownReport md;
+  md.heading(1, std::string("rstep experiment ") + trialExperimentName(o.experiment))
+      .paragraph(setupText(o) + " " + std::to_string(*o.trials) +
+                 " trials per configuration, alternating (trial i uses configuration i mod " +
+                 std::to_string(result.configurations.size()) + "), seed " +
+                 std::to_string(o.seed) + ", " + formatValue(o.duration.value_or(0)) +
+                 " s per trial; the simulated Nao in MuJoCo 2.2.2 (docs/experiments.md).");
+  std::vector<std::vector<std::string>> rows;
+  for (const ConfigurationOutcome& c : result.outcomes) {
+    rows.push_back({c.configuration.name, std::to_string(c.trials), std::to_string(c.falls),
+                    percent(c.trials ? double(c.falls) / c.trials : 0.0),
+                    "[" + percent(c.fall_rate_ci95[0]) + ", " + percent(c.fall_rate_ci95[1]) + "]",
+                    paperOutcome(o.experiment, o.beam_layout, c.configuration.name)});
+  }
+  md.table(
+      {"configuration", "trials", "falls", "fall rate", "95 % Wilson interval", "paper (falls)"},
+      rows);
+  char p[64];
+  std::snprintf(p, sizeof p, "%.3g", result.fisher_p);
+  md.paragraph(std::string("Fisher's exact test, two-sided, reactive against no_reactive: p = ") +
+               p + ". Every trial: [trials.csv](trials.csv).");
+  for (const TrialConfiguration& c : result.configurations) {
+    const std::string stem = "fig9_" + c.name;
+    if (plots_rendered) {
+      md.image(c.name + ": measured and observed CoM x around the disturbance", stem + ".png");
+    }
+  }
+  if (!plots_rendered) {
+    md.paragraph(
+        "Plots skipped: gnuplot is not installed (`apt-get install gnuplot-nox`); their "
+        "scripts (fig9_*.gp) were written.");
+  }
+  return md.text();
+}
+
+Expected<TrialOutputs> writeTrialOutputs(const TrialExperimentResult& result,
+                                         const std::filesystem::path& dir,
+                                         const std::optional<std::filesystem::path>& gnuplot) {
+  if (auto e = createOutputDirectory(dir)) return *e;
+  TrialOutputs outputs;
+  outputs.plots_rendered = gnuplot.has_value();
+  if (auto e = writeTextFile(dir / "trials.csv", trialsCsv(result))) return *e;
+  outputs.files.push_back(dir / "trials.csv");
+
+  // Fig. 9: the first trial of each configuration, measured and observed CoM x around the hit.
+  for (const TrialResult& t : result.trials) {
+    if (!t.log) continue;
+    const std::string& name = result.configurations[static_cast<std::size_t>(t.configuration)].name;
+    const MujocoWalkResult& log = *t.log;
+    auto walk = writeMujocoWalkOutputs(log, dir / ("trial_" + name), gnuplot);
+    if (!walk) return walk.error();
+    outputs.files.push_back(dir / ("trial_" + name));
+    outputs.plots_rendered = outputs.plots_rendered && walk->plots_rendered;
+
+    LinePlot plot;
+    plot.title = "Trial " + std::to_string(t.index) + " (" + name + "): CoM x, world frame" +
+                 (t.summary.walk.fell ? " (fell)" : "");
+    plot.x_label = "time [s]";
+    plot.y_label = "CoM x [m]";
+    const bool has_hit = std::isfinite(t.hit_time);
+    const double from = has_hit ? t.hit_time - 1.0 : 0.0;
+    const double to = has_hit ? t.hit_time + 2.5 : 1e9;
+    Series measured{"measured CoM", {}, {}, true, "#8c564b", 2.0};
+    Series observed{"observed CoM", {}, {}, false, "#d62728", 2.0};
+    Series truth{"true CoM (simulation)", {}, {}, false, "black", 1.0};
+    for (const WalkRow& r : log.rows) {
+      const double time = r.signals.time;
+      if (time < from || time > to) continue;
+      measured.x.push_back(time);
+      measured.y.push_back(r.signals.com_measured.x());
+      observed.x.push_back(time);
+      observed.y.push_back(r.signals.com_observed.x());
+      truth.x.push_back(time);
+      truth.y.push_back(r.com_true.x());
+    }
+    plot.series = {measured, observed, truth};
+    if (has_hit) plot.markers.push_back({t.hit_time, "hit", "red"});
+    if (t.summary.walk.fell) plot.markers.push_back({t.summary.walk.fall_time, "fall", "black"});
+    auto rendered = renderPlot(plot, dir, "fig9_" + name, gnuplot);
+    if (!rendered) return rendered.error();
+    outputs.files.push_back(rendered->rendered ? rendered->png : rendered->script);
+    outputs.plots_rendered = outputs.plots_rendered && rendered->rendered;
+  }
+  if (auto e = writeTextFile(dir / "results.md", resultsMarkdown(result, outputs.plots_rendered))) {
+    return *e;
+  }
+  outputs.files.push_back(dir / "results.md");
+  // Last: results.json is there only when everything else is.
+  if (auto e = writeTextFile(dir / "results.json", resultsJson(result))) return *e;
+  outputs.files.push_back(dir / "results.json");
+  return outputs;
+}
+
+std::optional<Error> publishDirectory(const std::filesystem::path& staging,
+                                      const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  if (auto e = createOutputDirectory(dir)) return e;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(staging, ec)) {
+    const fs::path target = dir / entry.path().filename();
+    if (fs::is_directory(target, ec)) fs::remove_all(target, ec);
+    fs::rename(entry.path(), target, ec);
+    if (ec)
+      return Error{"--out", dir.string(),
+                   "could not move " + entry.path().string() + " into it: " + ec.message()};
+  }
+  if (ec) return Error{"--out", staging.string(), "could not be read: " + ec.message()};
+  fs::remove_all(staging, ec);
+  return std::nullopt;
+}
+
+}  // namespace rstep::experiments

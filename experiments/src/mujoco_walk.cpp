@@ -1,0 +1,336 @@
+// The closed-loop walk on the MuJoCo Nao (mujoco_walk.hpp).
+#include "rstep/experiments/mujoco_walk.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <utility>
+
+#include "rstep/experiments/report.hpp"
+
+namespace rstep::experiments {
+namespace {
+
+// Building a model goes through mj_loadXML, which MuJoCo 2.2.2 does not document as safe to
+// call from several threads at once (trials run in parallel): one model is built at a time
+// (about 4 ms each; the simulations then run concurrently, each on its own mjModel/mjData).
+std::mutex g_model_build_mutex;
+
+Error optionError(const std::string& name, double value, const std::string& allowed) {
+  return Error{name, formatValue(value), allowed};
+}
+
+std::optional<Error> checkRange(const std::string& name, double value, double lo, double hi,
+                                const std::string& unit) {
+  if (!std::isfinite(value) || value < lo || value > hi) {
+    return optionError(
+        name, value,
+        "must be in [" + formatValue(lo) + ", " + formatValue(hi) + "] (" + unit + ")");
+  }
+  return std::nullopt;
+}
+
+const char* fallReasonName(mujoco::FallReason reason) {
+  switch (reason) {
+    case mujoco::FallReason::kTilt:
+      return "tilt";
+    case mujoco::FallReason::kBodyContact:
+      return "body_contact";
+    case mujoco::FallReason::kNone:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::optional<Error> validate(const MujocoWalkOptions& o) {
+  for (int i = 0; i < 3; ++i) {
+    if (auto e = checkRange("--speed[" + std::to_string(i) + "]", o.speed(i), -10, 10,
+                            "m/s, m/s, rad/s")) {
+      return e;
+    }
+  }
+  if (!std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600) {
+    return optionError("--duration", o.duration, "must be in (0, 3600] (s)");
+  }
+  if (auto e = checkRange("start_time", o.start_time, 0, o.duration, "s")) return e;
+  if (!std::isfinite(o.stop_time)) return optionError("--stop", o.stop_time, "must be finite (s)");
+  if (o.pushes.size() > 64) {
+    return optionError("--push", static_cast<double>(o.pushes.size()), "at most 64 pushes");
+  }
+  for (std::size_t i = 0; i < o.pushes.size(); ++i) {
+    const mujoco::Push& p = o.pushes[i];
+    const std::string name = "--push[" + std::to_string(i) + "]";
+    if (auto e = checkRange(name + ".time", p.start, 0, o.duration, "s, within the run")) return e;
+    if (!std::isfinite(p.duration) || p.duration <= 0 || p.duration > 10) {
+      return optionError(name + ".duration", p.duration, "must be in (0, 10] (s)");
+    }
+    for (int j = 0; j < 3; ++j) {
+      if (!std::isfinite(p.force_world(j))) {
+        return optionError(name + ".force", p.force_world(j), "must be finite (N)");
+      }
+    }
+    if (p.force_world.norm() > 1000) {
+      return optionError(name + ".force", p.force_world.norm(), "|F| must be <= 1000 (N)");
+    }
+  }
+  if (o.pendulum) {
+    if (auto e =
+            checkRange("--pendulum.time", o.pendulum->time, 0, o.duration, "s, within the run")) {
+      return e;
+    }
+    // The upper bound depends on the pendulum's geometry: mujoco::validate checks it.
+    if (!std::isfinite(o.pendulum->momentum) || o.pendulum->momentum <= 0) {
+      return optionError("--pendulum.momentum", o.pendulum->momentum, "must be > 0 (N s)");
+    }
+  }
+  if (o.beam) {
+    if (auto e = checkRange("--beam.x", o.beam->center_world.x(), -10, 10, "m")) return e;
+    if (auto e = checkRange("--beam.y", o.beam->center_world.y(), -10, 10, "m")) return e;
+    if (auto e =
+            checkRange("--beam.yaw", o.beam->yaw, -std::numbers::pi, std::numbers::pi, "rad")) {
+      return e;
+    }
+    if (!std::isfinite(o.beam->length) || o.beam->length <= 0 || o.beam->length > 10) {
+      return optionError("--beam.length", o.beam->length, "must be in (0, 10] (m)");
+    }
+  }
+  if (auto e = checkRange("--joint-noise", o.noise.joint, 0, 0.1, "rad")) return e;
+  if (auto e = checkRange("--body-angle-noise", o.noise.body_angle, 0, 0.1, "rad")) return e;
+  if (auto e = checkRange("--gyro-noise", o.noise.gyro, 0, 1, "rad/s")) return e;
+  if (auto e = checkRange("--accelerometer-noise", o.noise.accelerometer, 0, 5, "m/s^2")) {
+    return e;
+  }
+  if (auto e = checkRange("--fsr-noise", o.noise.fsr, 0, 5, "N")) return e;
+  if (auto e = checkRange("after_fall", o.after_fall, 0, 60, "s")) return e;
+  return std::nullopt;
+}
+
+EngineParameters walkParameters(const EngineParameters& parameters,
+                                const MujocoWalkOptions& options) {
+  EngineParameters p = parameters;
+  p.modifier.enabled = p.modifier.enabled && options.reactive;
+  p.observer_feedback = p.observer_feedback && options.observer;
+  return p;
+}
+
+Expected<mujoco::SimulationOptions> simulationOptions(const EngineParameters& parameters,
+                                                      const MujocoWalkOptions& options) {
+  if (auto e = validate(options)) return *e;
+  mujoco::SimulationOptions so;
+  so.delay_frames = parameters.sensors.delay_frames;  // the delay the engine compensates
+  so.seed = options.seed;
+  so.joint_noise = options.noise.joint;
+  so.body_angle_noise = options.noise.body_angle;
+  so.gyro_noise = options.noise.gyro;
+  so.accelerometer_noise = options.noise.accelerometer;
+  so.fsr_noise = options.noise.fsr;
+  so.pushes = options.pushes;
+  so.model.beam = options.beam;
+  if (options.pendulum) {
+    so.model.pendulum = mujoco::PendulumOptions{};
+    so.pendulum_release = options.pendulum;
+  }
+  if (auto e = mujoco::validate(so)) return *e;
+  return so;
+}
+
+Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
+                                         const EngineParameters& parameters_in,
+                                         const MujocoWalkOptions& options,
+                                         const MujocoProgress& progress) {
+  const EngineParameters parameters = walkParameters(parameters_in, options);
+  auto so = simulationOptions(parameters, options);
+  if (!so) return so.error();
+  auto engine = WalkingEngine::create(description, parameters);
+  if (!engine) return engine.error();
+
+  auto created = [&] {
+    const std::lock_guard<std::mutex> lock(g_model_build_mutex);
+    return mujoco::NaoSimulation::create(description, *so);
+  }();
+  if (!created) return created.error();
+  mujoco::NaoSimulation sim = std::move(created).value();
+  sim.reset(engine->standingPose());
+
+  std::optional<mujoco::VideoRecorder> video;
+  if (options.video) {
+    auto recorder = mujoco::VideoRecorder::create(sim, *options.video, options.video_options);
+    if (!recorder) return recorder.error();
+    video.emplace(std::move(recorder).value());
+    if (auto e = video->capture()) return *e;  // the first frame, at time 0
+  }
+
+  MujocoWalkResult result;
+  result.options = options;
+  // What ran (a configuration may have switched them off already).
+  result.options.reactive = parameters.modifier.enabled;
+  result.options.observer = parameters.observer_feedback;
+  result.foot = description.feet.outline;
+  const double dt = description.control_period;
+  const auto frames = static_cast<std::int64_t>(std::llround(options.duration / dt));
+  if (options.log) {
+    result.rows.reserve(static_cast<std::size_t>(frames));
+    result.frames.reserve(static_cast<std::size_t>(frames));
+  }
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  WalkSummaryTracker tracker;
+  MujocoWalkSummary& ms = result.summary;
+  double fall_end = -1;
+  for (std::int64_t k = 0; k < frames; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const WalkRequest request =
+        walkRequestAt(options.speed, options.start_time, options.stop_time, t);
+    // The simulation's state of frame k (the one the sensors of this frame describe, before
+    // their delay), then one period.
+    WalkRow row;
+    MujocoFrame frame;
+    const Eigen::Vector3d com = sim.comWorld();
+    const Eigen::Vector3d com_velocity = sim.comVelocityWorld();
+    row.com_true = com.head<2>();
+    row.com_velocity_true = com_velocity.head<2>();
+    frame.com_z = com.z();
+    frame.com_velocity_z = com_velocity.z();
+    const std::optional<Eigen::Vector3d> cop = sim.copWorld();
+    frame.cop_valid = cop.has_value();
+    row.zmp_true = cop ? Eigen::Vector2d(cop->head<2>()) : Eigen::Vector2d(kNaN, kNaN);
+    frame.torso_tilt = sim.torsoTilt();
+    frame.sole_force = sim.soleForce();
+    if (options.log) frame.joints_true = sim.jointAngles();
+
+    const JointCommand& command = engine->step(request, sim.sensors());
+    sim.step(command.angles);
+    if (video) {
+      if (auto e = video->capture()) return *e;
+    }
+    row.signals = engine->signals();
+    row.fell = sim.fallen();
+    row.joints = command.angles;
+    frame.impulse_world = sim.appliedImpulseWorld();
+    tracker.observe(*engine, row, t, dt, request.walk);
+    if (!row.fell) ms.max_tilt = std::max(ms.max_tilt, frame.torso_tilt);
+    if (options.log) {
+      result.rows.push_back(row);
+      result.frames.push_back(frame);
+    }
+    WalkSummary& s = tracker.summary;
+    if (row.fell && !s.fell) {
+      s.fell = true;
+      s.fall_time = sim.fallTime().value_or(t + dt);
+      s.fall_reason = fallReasonName(sim.fallReason());
+      ms.fall_body = sim.fallBody();
+      fall_end = t + options.after_fall;
+    }
+    if (progress) progress(t + dt);
+    if (fall_end >= 0 && t >= fall_end) break;
+  }
+  tracker.finish(*engine);
+  ms.walk = tracker.summary;
+  result.footsteps = std::move(tracker.footsteps);
+  ms.applied_impulse_world = sim.appliedImpulseWorld();
+  for (const mujoco::Push& p : options.pushes) ms.pushes.push_back(mujoco::describe(p));
+  ms.pendulum = sim.pendulum();
+  if (video) {
+    ms.video_frames = video->frames();
+    if (auto e = video->finish()) return *e;
+  }
+  return result;
+}
+
+std::string describeFall(const WalkSummary& s, const std::string& fall_body) {
+  if (!s.fell) return "no fall";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "FELL at %.3f s", s.fall_time);
+  return std::string(buffer) + " (" + s.fall_reason + (fall_body.empty() ? "" : ": " + fall_body) +
+         ")";
+}
+
+std::string mujocoWalkSummaryJson(const MujocoWalkResult& result) {
+  const MujocoWalkOptions& o = result.options;
+  const MujocoWalkSummary& s = result.summary;
+  JsonObject json =
+      walkSummaryObject(s.walk, "mujoco", o.speed, o.reactive, o.observer, o.seed, o.pushes.size());
+  const auto vector3 = [](const Eigen::Vector3d& v) {
+    const double values[3] = {v.x(), v.y(), v.z()};
+    return jsonArray(values);
+  };
+  std::string pushes = "[";
+  for (std::size_t i = 0; i < s.pushes.size(); ++i) {
+    pushes += (i ? ", " : "") + jsonString(s.pushes[i]);
+  }
+  pushes += "]";
+  const Eigen::Vector3d& impulse = s.applied_impulse_world;
+  json.add("fall_body", s.walk.fell && !s.fall_body.empty() ? jsonString(s.fall_body) : "null")
+      .add("max_tilt", s.max_tilt)
+      .add("applied_impulse", vector3(impulse))
+      .add("applied_impulse_norm", impulse.norm())
+      .add("applied_impulse_azimuth_deg",
+           impulse.head<2>().norm() > 0
+               ? jsonNumber(std::atan2(impulse.y(), impulse.x()) * 180.0 / std::numbers::pi)
+               : "null")
+      .add("push_descriptions", pushes);
+  if (o.pendulum) {
+    JsonObject p;
+    p.add("release_time", o.pendulum->time)
+        .add("requested_momentum", o.pendulum->momentum)
+        .add("azimuth", o.pendulum->azimuth)
+        .add("hit_time", s.pendulum.hit_time ? jsonNumber(*s.pendulum.hit_time) : "null")
+        .add("momentum_at_hit", s.pendulum.momentum_at_hit)
+        .add("impulse_on_robot", s.pendulum.impulse_on_robot);
+    json.add("pendulum", p.text(4));
+  } else {
+    json.add("pendulum", "null");
+  }
+  if (o.beam) {
+    JsonObject b;
+    b.add("x", o.beam->center_world.x())
+        .add("y", o.beam->center_world.y())
+        .add("yaw", o.beam->yaw)
+        .add("length", o.beam->length)
+        .add("width", o.beam->width);
+    json.add("beam", b.text(4));
+  } else {
+    json.add("beam", "null");
+  }
+  JsonObject noise;
+  noise.add("joint", o.noise.joint)
+      .add("body_angle", o.noise.body_angle)
+      .add("gyro", o.noise.gyro)
+      .add("accelerometer", o.noise.accelerometer)
+      .add("fsr", o.noise.fsr);
+  json.add("noise", noise.text(4)).add("video_frames", static_cast<double>(s.video_frames));
+  return json.text() + "\n";
+}
+
+Expected<WalkOutputs> writeMujocoWalkOutputs(const MujocoWalkResult& result,
+                                             const std::filesystem::path& dir,
+                                             const std::optional<std::filesystem::path>& gnuplot) {
+  const std::vector<MujocoFrame>& f = result.frames;
+  std::vector<RowColumn> plant{
+      {"com_true_z", [&f](std::size_t i) { return f[i].com_z; }},
+      {"com_vel_true_z", [&f](std::size_t i) { return f[i].com_velocity_z; }},
+      {"torso_tilt", [&f](std::size_t i) { return f[i].torso_tilt; }},
+      {"cop_valid", [&f](std::size_t i) { return f[i].cop_valid ? 1.0 : 0.0; }},
+      {"sole_force_l", [&f](std::size_t i) { return f[i].sole_force[index(Side::kLeft)]; }},
+      {"sole_force_r", [&f](std::size_t i) { return f[i].sole_force[index(Side::kRight)]; }},
+      {"impulse_x", [&f](std::size_t i) { return f[i].impulse_world.x(); }},
+      {"impulse_y", [&f](std::size_t i) { return f[i].impulse_world.y(); }}};
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    plant.push_back({"q_true_" + std::string(kJointNames[j]),
+                     [&f, j](std::size_t i) { return f[i].joints_true[j]; }});
+  }
+  std::vector<Marker> markers;
+  for (const mujoco::Push& p : result.options.pushes) markers.push_back({p.start, "push", "red"});
+  if (result.summary.pendulum.hit_time) {
+    markers.push_back({*result.summary.pendulum.hit_time, "pendulum", "red"});
+  }
+  const WalkSummary& s = result.summary.walk;
+  if (s.fell) markers.push_back({s.fall_time, "fall", "black"});
+  return writeWalkFiles(dir, walkLogColumns(result.rows, plant), mujocoWalkSummaryJson(result),
+                        walkPlots(result.rows, result.footsteps, result.foot, markers), gnuplot);
+}
+
+}  // namespace rstep::experiments
