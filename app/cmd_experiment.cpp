@@ -24,20 +24,28 @@ Command addExperimentCommand(CLI::App& parent) {
   // An unknown name is refused by run() below with the list of names (not by CLI11, whose
   // message would not say what is allowed).
   app->require_subcommand(0, 1);
-  app->allow_extras();
-  std::vector<Command> experiments;
+  std::vector<Command> experiments;  // registered before allow_extras(), which they would inherit
 #ifdef RSTEP_HAVE_MPC
   experiments.push_back(addExperimentTimingCommand(*app));
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
   for (Command& c : addTrialExperimentCommands(*app)) experiments.push_back(std::move(c));
 #endif
+  app->allow_extras();
   return {app, [app, experiments, list] {
-            for (const Command& c : experiments) {
-              if (c.app->parsed()) return c.run();
-            }
+            // With allow_extras, what a sub-command did not recognise ends up here.
             const std::vector<std::string> extras = app->remaining();
-            if (extras.empty()) {
+            for (const Command& c : experiments) {
+              if (!c.app->parsed()) continue;
+              if (!extras.empty()) {
+                return fail(*c.app,
+                            "The following argument was not expected: " + extras.front() +
+                                " (see rstep experiment " + c.app->get_name() + " --help)",
+                            kExitUsage);
+              }
+              return c.run();
+            }
+            if (extras.empty() || extras.front().rfind('-', 0) == 0) {
               return fail(*app, "an experiment is required: one of " + list, kExitUsage);
             }
             return fail(*app, "experiment = '" + extras.front() + "': must be one of " + list,

@@ -11,7 +11,13 @@
 namespace rstep::app {
 
 int fail(const CLI::App& command, const std::string& message, int code) {
-  std::fprintf(stderr, "rstep %s: %s\n", command.get_name().c_str(), message.c_str());
+  // The command's full name below the program: "walk", "experiment push".
+  std::string name = command.get_name();
+  for (const CLI::App* p = command.get_parent(); p != nullptr && p->get_parent() != nullptr;
+       p = p->get_parent()) {
+    name = p->get_name() + " " + name;
+  }
+  std::fprintf(stderr, "rstep %s: %s\n", name.c_str(), message.c_str());
   return code;
 }
 

@@ -29,13 +29,17 @@ rstep_test(test_core
 rstep_test(test_realtime test_realtime.cpp)
 
 if(RSTEP_BUILD_APP)
-  rstep_test(test_experiments test_lipm_example.cpp test_cli.cpp test_report.cpp)
+  rstep_test(test_experiments test_lipm_example.cpp test_cli.cpp test_report.cpp
+             test_trial_statistics.cpp)
   target_link_libraries(test_experiments PRIVATE rstep::experiments)
   target_compile_definitions(test_experiments PRIVATE RSTEP_BINARY="$<TARGET_FILE:rstep>"
                                                       RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_experiments rstep)
   if(TARGET rstep_mpc_walk)
     target_compile_definitions(test_experiments PRIVATE RSTEP_HAVE_MPC=1)
+  endif()
+  if(TARGET rstep_mujoco_experiments)
+    target_compile_definitions(test_experiments PRIVATE RSTEP_HAVE_MUJOCO=1)
   endif()
 endif()
 
@@ -46,7 +50,7 @@ add_subdirectory(walking)
 add_subdirectory(engine)
 
 # Suites of the optional targets (each folder guards on its target).
-foreach(part mpc mujoco)
+foreach(part mpc mujoco mujoco_experiments)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -1,9 +1,12 @@
-// A fresh temporary directory for one test, removed with everything in it afterwards.
+// A fresh temporary directory for one test, removed with everything in it afterwards, and
+// reading a file back.
 #pragma once
 
 #include <stdlib.h>  // mkdtemp (POSIX)
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -31,5 +34,13 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// The whole text of a file ("" if it cannot be read).
+inline std::string readTextFile(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
 
 }  // namespace rstep::test

@@ -518,4 +518,159 @@ TEST(CliWalk, TheMpcWalksTheSamePlantFromTheSameRequest) {
 }
 #endif
 
+#ifdef RSTEP_HAVE_MUJOCO
+// ---------------------------------------------------------------------------------------------
+// rstep walk --plant mujoco, rstep experiment push|pendulum|beam
+
+TEST(CliWalkMujoco, WritesLogSummaryAndPlots) {
+  TempDir dir;
+  const fs::path out = dir.path() / "walk";
+  const Outcome r =
+      rstep("walk --plant mujoco --duration 2 --push 1:-20,0 --pendulum 0.5 --out " + quote(out),
+            kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("walk (mujoco):"), std::string::npos) << r.out;
+  const std::string summary = readFile(out / "summary.json");
+  for (const char* key : {"\"plant\": \"mujoco\"", "\"fell\":", "\"steps\":", "\"max_tilt\":",
+                          "\"pendulum\": {", "\"push_descriptions\": [\"20 N for 0.1 s"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  const std::string log = readFile(out / "log.csv");
+  EXPECT_EQ(log.rfind("time,frame,", 0), 0u);
+  for (const char* column : {"com_true_z", "torso_tilt", "sole_force_l", "q_true_LKneePitch",
+                             "q_LKneePitch", "com_meas_x", "com_obs_x"}) {
+    EXPECT_NE(log.find(column), std::string::npos) << column;
+  }
+  // One row a frame of the run (which ends a second after a fall).
+  const Json json = parseJson(summary);
+  const double duration = json.find("duration")->number;
+  EXPECT_EQ(lines(log).size(), 1u + static_cast<std::size_t>(std::lround(duration / 0.01)));
+  EXPECT_TRUE(fs::exists(out / "x.gp"));
+}
+
+TEST(CliWalkMujoco, BadArgumentsExitTwoAndWriteNothing) {
+  TempDir dir;
+  const fs::path out = dir.path() / "walk";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--plant mujoco --pendulum 1:50", "momentum = 50"},
+      {"--plant mujoco --pendulum x", "--pendulum time"},
+      {"--plant mujoco --pendulum 20 --duration 5", "--pendulum.time = 20"},
+      {"--plant mujoco --beam 1,2,3,4", "--beam"},
+      {"--plant mujoco --beam 0.2 --beam-length 0", "--beam.length = 0"},
+      {"--plant mujoco --push 1:5000,0", "--push"},
+      {"--plant mujoco --fsr-noise 9", "--fsr-noise = 9"},
+      {"--plant mujoco --com-noise 0.01", "--com-noise"},
+      {"--plant mujoco --controller mpc", "--controller"},
+      {"--plant mujoco --config /nonexistent.yaml", "nonexistent"},
+      {"--pendulum 1", "--plant mujoco"},
+      {"--plant moon", "lipm or mujoco"}};
+  for (const auto& [args, named] : cases) {
+    const Outcome r = rstep("walk " + args + " --out " + quote(out));
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
+  }
+  // A video needs a display: without one the message says how to get one.
+  const Outcome v =
+      rstep("walk --plant mujoco --video " + quote(dir.path() / "v.mp4") + " --out " + quote(out),
+            "DISPLAY= ");
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_NE(v.err.find("xvfb-run -a"), std::string::npos) << v.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir.path() / "v.mp4"));
+}
+
+TEST(CliExperiment, APushExperimentWritesTrialsResultsAndPlots) {
+  TempDir dir;
+  const fs::path out = dir.path() / "push";
+  const Outcome r = rstep(
+      "experiment push --trials 1 --time 1 --duration 2 --jobs 2 --seed 5 "
+      "--out " +
+          quote(out),
+      kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Progress: one line a trial (stderr is not a terminal here).
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(trial 2/2 \(#\d (no_)?reactive\))"))) << r.err;
+  EXPECT_NE(r.out.find("Fisher"), std::string::npos) << r.out;
+  const Json results = parseJson(readFile(out / "results.json"));
+  ASSERT_EQ(results.kind, Json::kObject);
+  EXPECT_EQ(results.keys, (std::vector<std::string>{"experiment", "configurations", "fisher_p"}));
+  EXPECT_EQ(results.find("experiment")->string, "push");
+  const Json& configurations = *results.find("configurations");
+  ASSERT_EQ(configurations.items.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Json& c = configurations.items[i];
+    EXPECT_EQ(c.keys, (std::vector<std::string>{"name", "trials", "falls", "fall_rate_ci95"}));
+    EXPECT_EQ(c.find("name")->string, i == 0 ? "reactive" : "no_reactive");
+    EXPECT_EQ(c.find("trials")->number, 1);
+    EXPECT_EQ(c.find("fall_rate_ci95")->items.size(), 2u);
+  }
+  EXPECT_GT(results.find("fisher_p")->number, 0.0);
+  const std::vector<std::string> trials = lines(readFile(out / "trials.csv"));
+  ASSERT_EQ(trials.size(), 3u);
+  EXPECT_EQ(trials[1].rfind("0,reactive,", 0), 0u) << trials[1];
+  EXPECT_EQ(trials[2].rfind("1,no_reactive,", 0), 0u) << trials[2];
+  EXPECT_NE(readFile(out / "results.md").find("| configuration | trials | falls |"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "fig9_reactive.gp"));
+  EXPECT_TRUE(fs::exists(out / "trial_no_reactive" / "log.csv"));
+  // Nothing of the staging directory is left beside --out.
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename(), "push") << entry.path();
+  }
+  // The same with one job: the same trials.
+  const Outcome one = rstep(
+      "experiment push --trials 1 --time 1 --duration 2 --jobs 1 --seed 5 "
+      "--out " +
+          quote(dir.path() / "one"),
+      kNoGnuplot);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(readFile(dir.path() / "one" / "trials.csv"), readFile(out / "trials.csv"));
+}
+
+TEST(CliExperiment, BadArgumentsExitTwoAndWriteNothing) {
+  TempDir dir;
+  const fs::path out = dir.path() / "e";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"moon", "experiment = 'moon': must be one of"},
+      {"", "an experiment is required"},
+      {"push --trials 0", "--trials = 0"},
+      {"push --trials -2", "--trials = -2"},
+      {"push --jobs 0", "--jobs = 0: must be an integer in [1, 64]"},
+      {"push --jobs 65", "--jobs = 65"},
+      {"push --push-force 0", "--push-force = 0"},
+      {"push --time 9 --duration 5", "--time = 9"},
+      {"push --bogus", "--bogus"},
+      {"pendulum --momentum 50", "--momentum = 50"},
+      {"pendulum --azimuth 500", "--azimuth = 500"},
+      {"beam --layout diagonal", "--layout = 'diagonal'"},
+      {"beam --beam-length -1", "--beam-length = -1"},
+      {"beam --speed 0", "--speed = 0"},
+      {"push --config /nonexistent.yaml", "nonexistent"},
+      {"push --robot /nonexistent.yaml", "nonexistent"}};
+  for (const auto& [args, named] : cases) {
+    const Outcome r = rstep("experiment " + args + " --out " + quote(out));
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1u) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
+  }
+  // A broken config file: its line named, nothing written.
+  const fs::path broken = dir.path() / "broken.yaml";
+  std::ofstream(broken) << "engine:\n  observer_feedback: [1\n";
+  const Outcome b = rstep("experiment push --config " + quote(broken) + " --out " + quote(out));
+  EXPECT_EQ(b.exit_code, 2) << b.err;
+  EXPECT_NE(b.err.find("broken.yaml"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(out));
+  const Outcome v = rstep("experiment push --video --out " + quote(out), "DISPLAY= ");
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_NE(v.err.find("xvfb-run -a"), std::string::npos) << v.err;
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename(), "broken.yaml") << entry.path();
+  }
+}
+#endif
+
 }  // namespace

@@ -102,8 +102,8 @@ TrialExperimentOptions resolveDefaults(const TrialExperimentOptions& options,
   }
   if (!o.window) o.window = 2.0 * parameters.walking.step_duration;
   const bool one_foot = o.beam_layout == BeamLayout::kOneFoot;
-  if (o.beam_length <= 0 && std::isfinite(o.beam_length)) o.beam_length = one_foot ? 0.06 : 1.0;
-  if (std::isnan(o.beam_y)) o.beam_y = one_foot ? parameters.walking.lateral_distance : 0.0;
+  if (!o.beam_length) o.beam_length = one_foot ? 0.06 : 1.0;
+  if (!o.beam_y) o.beam_y = one_foot ? parameters.walking.lateral_distance : 0.0;
   if (!o.duration) {
     switch (o.experiment) {
       case TrialExperiment::kPush:
@@ -161,8 +161,8 @@ MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, d
     case TrialExperiment::kBeam: {
       w.speed = {o.beam_speed, 0.0, 0.0};
       mujoco::BeamOptions b;
-      b.center_world = {o.beam_x + u * window * o.beam_speed, o.beam_y};
-      b.length = o.beam_length;
+      b.center_world = {o.beam_x + u * window * o.beam_speed, o.beam_y.value_or(0.0)};
+      b.length = o.beam_length.value_or(1.0);
       w.beam = b;
       break;
     }
@@ -219,8 +219,8 @@ std::optional<Error> validate(const TrialExperimentOptions& in,
     case TrialExperiment::kBeam:
       if (auto e = checkRange("--speed", o.beam_speed, 0, 1, true, "m/s")) return e;
       if (auto e = checkRange("--beam-x", o.beam_x, 0, 10, false, "m")) return e;
-      if (auto e = checkRange("--beam-length", o.beam_length, 0, 10, true, "m")) return e;
-      if (auto e = checkRange("--beam-y", o.beam_y, -10, 10, false, "m")) return e;
+      if (auto e = checkRange("--beam-length", *o.beam_length, 0, 10, true, "m")) return e;
+      if (auto e = checkRange("--beam-y", *o.beam_y, -10, 10, false, "m")) return e;
       break;
   }
   // What the simulation checks itself (e.g. the pendulum's largest momentum), for the first
@@ -426,8 +426,8 @@ std::string setupText(const TrialExperimentOptions& o) {
                     "Walking at vx = %.3g m/s towards a 5 mm x 5 mm beam lying across the path "
                     "(layout %s: %.3g m long, centre y = %.3g m), its centre x drawn per trial "
                     "in [%.4g, %.4g) m (one step cycle of walking).",
-                    o.beam_speed, beamLayoutName(o.beam_layout), o.beam_length, o.beam_y, o.beam_x,
-                    o.beam_x + window * o.beam_speed);
+                    o.beam_speed, beamLayoutName(o.beam_layout), o.beam_length.value_or(0),
+                    o.beam_y.value_or(0), o.beam_x, o.beam_x + window * o.beam_speed);
       break;
   }
   return buffer;
@@ -515,8 +515,10 @@ Expected<TrialOutputs> writeTrialOutputs(const TrialExperimentResult& result,
     plot.x_label = "time [s]";
     plot.y_label = "CoM x [m]";
     const bool has_hit = std::isfinite(t.hit_time);
-    const double from = has_hit ? t.hit_time - 1.0 : 0.0;
-    const double to = has_hit ? t.hit_time + 2.5 : 1e9;
+    // Around the hit; the whole run when there is none (the beam) or the run ended before it.
+    const bool around = has_hit && !log.rows.empty() && log.rows.back().signals.time > t.hit_time;
+    const double from = around ? t.hit_time - 1.0 : -1e9;
+    const double to = around ? t.hit_time + 2.5 : 1e9;
     Series measured{"measured CoM", {}, {}, true, "#8c564b", 2.0};
     Series observed{"observed CoM", {}, {}, false, "#d62728", 2.0};
     Series truth{"true CoM (simulation)", {}, {}, false, "black", 1.0};
@@ -531,7 +533,7 @@ Expected<TrialOutputs> writeTrialOutputs(const TrialExperimentResult& result,
       truth.y.push_back(r.com_true.x());
     }
     plot.series = {measured, observed, truth};
-    if (has_hit) plot.markers.push_back({t.hit_time, "hit", "red"});
+    if (around) plot.markers.push_back({t.hit_time, "hit", "red"});
     if (t.summary.walk.fell) plot.markers.push_back({t.summary.walk.fall_time, "fall", "black"});
     auto rendered = renderPlot(plot, dir, "fig9_" + name, gnuplot);
     if (!rendered) return rendered.error();

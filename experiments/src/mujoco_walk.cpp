@@ -56,7 +56,8 @@ std::optional<Error> validate(const MujocoWalkOptions& o) {
   if (!std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600) {
     return optionError("--duration", o.duration, "must be in (0, 3600] (s)");
   }
-  if (auto e = checkRange("start_time", o.start_time, 0, o.duration, "s")) return e;
+  // A start after the end: the robot stands the whole run.
+  if (auto e = checkRange("start_time", o.start_time, 0, 1e6, "s")) return e;
   if (!std::isfinite(o.stop_time)) return optionError("--stop", o.stop_time, "must be finite (s)");
   if (o.pushes.size() > 64) {
     return optionError("--push", static_cast<double>(o.pushes.size()), "at most 64 pushes");

@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,11 +74,12 @@ struct TrialExperimentOptions {
   double beam_speed = 0.05;  ///< vx [m/s]
   BeamLayout beam_layout = BeamLayout::kOneFoot;
   double beam_x = 0.25;  ///< nearest beam centre [m] (ankles start at x = 0)
-  /// Length of the bar [m]; 0: 0.06 (one-foot: under the left sole only) or 1.0 (both-feet).
-  double beam_length = 0;
-  /// Centre y of the bar [m]; NaN: the left ankle's line (walking.lateral_distance, one-foot) or
-  /// 0 (both-feet).
-  double beam_y = std::numeric_limits<double>::quiet_NaN();
+  /// Length of the bar [m], (0, 10]; unset: 0.06 (one-foot: under the left sole only) or 1.0
+  /// (both-feet).
+  std::optional<double> beam_length;
+  /// Centre y of the bar [m]; unset: the left ankle's line (walking.lateral_distance,
+  /// one-foot) or 0 (both-feet).
+  std::optional<double> beam_y;
 
   /// Every trial's start is drawn in [t, t + window) (push, pendulum) or the beam's x in
   /// [beam_x, beam_x + window * beam_speed) [s], [0, 10]; unset: one step cycle (2

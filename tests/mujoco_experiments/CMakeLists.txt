@@ -1,0 +1,12 @@
+# The walk and the trial experiments on the MuJoCo Nao (rstep_mujoco_experiments): the loop,
+# its log and summary, reproducibility, the trials' draws and their independence of --jobs.
+if(NOT TARGET rstep_mujoco_experiments OR NOT TARGET rstep::config)
+  return()
+endif()
+
+rstep_test(test_mujoco_experiments
+  test_mujoco_walk.cpp
+  test_mujoco_experiment.cpp
+)
+target_link_libraries(test_mujoco_experiments PRIVATE rstep::mujoco_experiments rstep::config)
+target_compile_definitions(test_mujoco_experiments PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
