@@ -12,6 +12,9 @@
 #ifdef RSTEP_HAVE_MPC
 #include "rstep/mpc/timing_experiment.hpp"
 #endif
+#ifdef RSTEP_HAVE_MUJOCO
+#include "rstep/experiments/mujoco_experiment.hpp"
+#endif
 
 namespace rstep::app {
 namespace {
@@ -118,10 +121,12 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
 // Runs every stage, writing into `dir`; returns the exit code.
 int runDemo(const CLI::App& app, const fs::path& dir) {
   const std::optional<fs::path> reference = findPublishedReference();
+  int count = 5;
 #ifdef RSTEP_HAVE_MPC
-  const int count = 6;
-#else
-  const int count = 5;
+  ++count;
+#endif
+#ifdef RSTEP_HAVE_MUJOCO
+  ++count;
 #endif
   const auto gnuplot = findGnuplotOrWarn();
   ex::MarkdownReport md;
@@ -248,6 +253,53 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     if (outputs->plots_rendered) {
       md.image("preview engine frame time (Fig. 7)", "timing/fig7_preview.png");
       md.image("MPC solve time (Fig. 8)", "timing/fig8_mpc.png");
+    }
+  }
+#endif
+
+#ifdef RSTEP_HAVE_MUJOCO
+  // Experiment C on the MuJoCo Nao: one push trial with and one without reactive stepping.
+  stage(count - 1, count,
+        "walking engine on the MuJoCo Nao: a 2 N s push from the front, with and without "
+        "reactive stepping");
+  {
+    auto robot = config::loadRobotDescription(defaultRobotFile());
+    if (!robot) return fail(app, robot.error(), kExitUsage);
+    ex::TrialExperimentOptions options;
+    options.experiment = ex::TrialExperiment::kPush;
+    options.trials = 1;  // per configuration: trial 0 reactive, trial 1 not
+    options.jobs = 2;
+    const EngineParameters parameters;
+    auto result = ex::runTrialExperiment(*robot, parameters, options);
+    if (!result) return fail(app, result.error(), kExitFailure);
+    auto outputs = ex::writeTrialOutputs(*result, dir / "mujoco-push", gnuplot);
+    if (!outputs) return fail(app, outputs.error(), kExitFailure);
+    md.heading(2, "Walking engine on the MuJoCo Nao: a push with and without reactive stepping")
+        .paragraph(
+            "`rstep experiment push --trials 1` (the paper's experiment C, docs/experiments.md): "
+            "the walking engine with the library's default parameters in closed loop with the "
+            "simulated Nao in MuJoCo 2.2.2, walking at 0.1 m/s; a force of 20 N for 0.1 s "
+            "(2 N s) on the torso from the front, starting in [6.5, 7.0) s (drawn per trial). "
+            "A fall is a torso tilt over 45 deg or a body other than a sole on the ground. Data: "
+            "[mujoco-push/trials.csv](mujoco-push/trials.csv), "
+            "[mujoco-push/results.md](mujoco-push/results.md).");
+    std::vector<std::vector<std::string>> rows;
+    for (const ex::TrialResult& t : result->trials) {
+      const ex::WalkSummary& w = t.summary.walk;
+      rows.push_back(
+          {result->configurations[static_cast<std::size_t>(t.configuration)].name,
+           number(t.hit_time, 4), number(t.impulse, 4),
+           w.fell ? "yes, at " + number(w.fall_time, 4) + " s (" + w.fall_reason + ")" : "no",
+           std::to_string(w.steps), std::to_string(w.modified_steps)});
+    }
+    md.table({"configuration", "push at [s]", "impulse applied [N s]", "fell", "steps",
+              "modified steps"},
+             rows);
+    if (outputs->plots_rendered) {
+      for (const ex::TrialConfiguration& c : result->configurations) {
+        md.image(c.name + ": measured and observed CoM x (like Fig. 9)",
+                 "mujoco-push/fig9_" + c.name + ".png");
+      }
     }
   }
 #endif

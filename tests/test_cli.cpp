@@ -429,6 +429,16 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(fs::exists(dir / "gains.json"));
   EXPECT_TRUE(fs::exists(dir / "lipm-builtin" / "summary.json"));
   EXPECT_NE(report.find("gnuplot-nox"), std::string::npos);  // plots skipped, and said so
+#ifdef RSTEP_HAVE_MUJOCO
+  // One push trial on the MuJoCo Nao with and one without reactive stepping.
+  EXPECT_TRUE(
+      std::regex_search(r.err, std::regex(R"(\[\d+/\d+\] walking engine on the MuJoCo Nao)")))
+      << r.err;
+  EXPECT_TRUE(fs::exists(dir / "mujoco-push" / "results.json"));
+  EXPECT_TRUE(fs::exists(dir / "mujoco-push" / "trials.csv"));
+  EXPECT_NE(report.find("| reactive | 6."), std::string::npos) << report;
+  EXPECT_NE(report.find("| no_reactive | 6."), std::string::npos) << report;
+#endif
   // rstep finds ../shared beside its source tree, as the test does.
   if (fs::exists(kPublishedFile)) {
     EXPECT_TRUE(fs::exists(dir / "lipm-published" / "summary.json"));
