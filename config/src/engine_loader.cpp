@@ -103,6 +103,8 @@ EngineParameters readEngine(MapReader root) {
     if (pivot >= 0) s.pivot = pivot == 0 ? ComPivot::kSupportFoot : ComPivot::kUnderCom;
     const int tilt = m.choice("tilt_source", {"torso", "support_sole"});
     if (tilt >= 0) s.tilt_source = tilt == 0 ? TiltSource::kTorso : TiltSource::kSupportSole;
+    m.set("com_filter_time", "s", s.com_filter_time);
+    m.set("zmp_filter_time", "s", s.zmp_filter_time);
     m.set("control_period", "s", s.control_period);
     m.set("max_joint_angle", "rad", s.max_joint_angle);
     m.set("max_body_angle", "rad", s.max_body_angle);

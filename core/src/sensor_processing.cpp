@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "rstep/core/orientation_controller.hpp"
 
@@ -41,6 +42,12 @@ std::optional<Error> validate(const SensorParameters& p) {
                  "must be torso or support_sole"};
   }
   if (auto e = positive("sensors.control_period", p.control_period, "s")) return e;
+  for (const auto& [name, value] : {std::pair{"sensors.com_filter_time", p.com_filter_time},
+                                    std::pair{"sensors.zmp_filter_time", p.zmp_filter_time}}) {
+    if (!std::isfinite(value) || value < 0.0 || value > 10.0) {
+      return Error{name, formatValue(value), "must be in [0, 10] (s)"};
+    }
+  }
   if (auto e = positive("sensors.max_joint_angle", p.max_joint_angle, "rad")) return e;
   if (!std::isfinite(p.max_body_angle) || p.max_body_angle <= 0.0 ||
       p.max_body_angle > std::numbers::pi) {
@@ -90,7 +97,26 @@ SensorProcessor::SensorProcessor(const SensorParameters& parameters,
   }
 }
 
+Eigen::Vector2d SensorProcessor::filtered(const Eigen::Vector2d& residual, double time_constant,
+                                          Eigen::Vector2d& state, bool& have) const noexcept {
+  // y[k] = y[k-1] + a (x[k] - y[k-1]), a = dt / (tau + dt); the first value passes through.
+  if (time_constant <= 0.0 || !have || !residual.allFinite()) {
+    if (residual.allFinite()) {
+      state = residual;
+      have = true;
+    }
+    return residual;
+  }
+  const double a = parameters_.control_period / (time_constant + parameters_.control_period);
+  state += a * (residual - state);
+  return state;
+}
+
 void SensorProcessor::reset() noexcept {
+  com_residual_.setZero();
+  zmp_residual_.setZero();
+  have_com_residual_ = false;
+  have_zmp_residual_ = false;
   history_next_ = 0;
   history_count_ = 0;
   last_joints_.fill(0.0);
@@ -229,7 +255,9 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
   }
   if (total > 0.0) {
     out.cop_world = moment / total;
-    out.zmp_world = context.expected_zmp_world + (out.cop_world - past.expected_zmp_world);
+    out.zmp_world =
+        context.expected_zmp_world + filtered(out.cop_world - past.expected_zmp_world,
+                                              p.zmp_filter_time, zmp_residual_, have_zmp_residual_);
     out.zmp_valid = out.zmp_world.allFinite();
     if (missing_loaded_foot) flags |= kZmpPartial;
   } else {
@@ -263,7 +291,8 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
   out.com_tilted_world = pivot + bodyRotation(last_body_angle_) * (past.target_com_world - pivot);
   if (body_angle_usable) {
     out.com_world = context.target_com_world.head<2>() +
-                    (out.com_tilted_world - past.target_com_world).head<2>();
+                    filtered((out.com_tilted_world - past.target_com_world).head<2>(),
+                             p.com_filter_time, com_residual_, have_com_residual_);
     out.com_valid = out.com_world.allFinite();
   } else {
     out.com_valid = false;

@@ -436,7 +436,8 @@ void WalkingEngine::Impl::armAngles(const std::array<Eigen::Isometry3d, kSideCou
   }
 }
 
-Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(const SensorFrame& sensor_frame) const noexcept {
+Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(
+    const SensorFrame& sensor_frame) const noexcept {
   // The sole that carries more of the weight (FSRs; the planned support foot when neither reads
   // a valid load), its z axis in the torso's heading frame: Ry(pitch) Rx(roll) R_torso_sole e_z
   // from the measured leg angles; then the (roll, pitch) that tilt e_z onto it, in the

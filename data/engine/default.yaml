@@ -57,6 +57,8 @@ sensors:
   delay_frames: 3       # frames (rstep walk sets it to its --delay)
   pivot: support_foot   # support_foot | under_com
   tilt_source: torso    # torso (IMU angles) | support_sole (IMU + leg kinematics)
+  com_filter_time: 0.0  # s, low-pass of the CoM residual (0: off)
+  zmp_filter_time: 0.0  # s, low-pass of the ZMP residual (0: off)
   control_period: 0.01  # s
   max_joint_angle: 3.141592653589793      # rad
   max_body_angle: 1.5707963267948966      # rad

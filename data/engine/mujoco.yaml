@@ -5,7 +5,9 @@
 preview:
   qe: 0.4               # the authors' robot code (algorithm.md section 8) instead of 10
   qx: 0.8               # idem, instead of 1e-10
-  ql: [1.0, 1.0, 1.0]   # observer state weights: the published example's, not 1000 on c'
-  ro: [1.0e4, 1.0e4]    # observer measurement weights: a slow observer (see docs/engine.md)
+  ql: [1.0, 1.0, 1.0]   # observer weights of the published example (the default puts 1000 on c')
+  ro: [1.0, 1.0]
 sensors:
   tilt_source: support_sole   # the sole's tilt (IMU + measured leg angles), not the torso's
+  com_filter_time: 0.03       # s, low-pass of the measurement residuals (breaks the loop
+  zmp_filter_time: 0.03       # s   through the servos at 50 Hz; docs/engine.md)

@@ -380,8 +380,7 @@ namespace {
 
 /// The tilt the engine used this frame, for a standing robot whose sensors read `angles`
 /// (equal loads on both feet) and the IMU angles `imu`.
-Eigen::Vector2d tiltUsed(TiltSource source, const JointAngles& angles,
-                         const Eigen::Vector2d& imu) {
+Eigen::Vector2d tiltUsed(TiltSource source, const JointAngles& angles, const Eigen::Vector2d& imu) {
   EngineParameters parameters;
   parameters.sensors.tilt_source = source;
   auto engine = WalkingEngine::create(test::naoV5(), parameters);

@@ -125,6 +125,51 @@ TEST(SensorProcessing, ComFromAKnownTiltAboutTheSupportFoot) {
   EXPECT_NEAR(m.com_world.x(), 0.0, 1e-15);
 }
 
+TEST(SensorProcessing, ResidualFiltersRespondToAStepAsAFirstOrderLowPass) {
+  SensorParameters p = noDelay();
+  p.com_filter_time = 0.03;
+  p.zmp_filter_time = 0.05;
+  SensorProcessor processor = makeProcessor(p);
+  SensorProcessor unfiltered = makeProcessor(noDelay());
+  const SensorContext c = standing();
+  MeasuredState m;
+  MeasuredState raw;
+  // First frame: no tilt, the CoP at the FSRs' mean: passes through (the filter starts there).
+  processor.process(frameAt(0.0), c, m);
+  unfiltered.process(frameAt(0.0), c, raw);
+  const Eigen::Vector2d zmp0 = raw.zmp_world;
+  EXPECT_TRUE((m.zmp_world - zmp0).norm() < 1e-15);
+  // Then a step: tilted by 0.1 rad and all the weight on the front FSRs.
+  const double a_com = 0.01 / (0.03 + 0.01);
+  const double a_zmp = 0.01 / (0.05 + 0.01);
+  Eigen::Vector2d com_filtered = Eigen::Vector2d::Zero();
+  Eigen::Vector2d zmp_filtered = zmp0;
+  for (int k = 1; k <= 30; ++k) {
+    SensorFrame f = frameAt(0.01 * k);
+    f.body_angle = {0.0, 0.1};
+    for (auto& side : f.fsr_force) side = {10.0, 10.0, 0.0, 0.0};
+    processor.process(f, c, m);
+    unfiltered.process(f, c, raw);
+    com_filtered += a_com * (raw.com_world - com_filtered);
+    zmp_filtered += a_zmp * (raw.zmp_world - zmp_filtered);
+    ASSERT_NEAR((m.com_world - com_filtered).norm(), 0.0, 1e-12) << k;
+    ASSERT_NEAR((m.zmp_world - zmp_filtered).norm(), 0.0, 1e-12) << k;
+  }
+  // After 10 time constants the filtered values have reached the raw ones.
+  EXPECT_NEAR((m.com_world - raw.com_world).norm(), 0.0, 1e-4);
+  EXPECT_GT(raw.com_world.x(), 0.02);  // the step was a real one
+  // Refused: a negative or non-finite time constant, named.
+  p.zmp_filter_time = -0.01;
+  auto bad = SensorProcessor::create(p, test::naoFeet());
+  ASSERT_FALSE(bad.hasValue());
+  EXPECT_NE(bad.error().message().find("sensors.zmp_filter_time"), std::string::npos);
+  p.zmp_filter_time = 0.0;
+  p.com_filter_time = std::nan("");
+  bad = SensorProcessor::create(p, test::naoFeet());
+  ASSERT_FALSE(bad.hasValue());
+  EXPECT_NE(bad.error().message().find("sensors.com_filter_time"), std::string::npos);
+}
+
 TEST(SensorProcessing, ComAboutTheGroundUnderTheCom) {
   SensorParameters p = noDelay();
   p.pivot = ComPivot::kUnderCom;

@@ -63,8 +63,8 @@ TEST(MujocoEngine, StandsTenSecondsWithTheEngineInTheLoopWithoutObserverFeedback
 
 /// The engine's parameters for the simulated Nao (data/engine/mujoco.yaml).
 EngineParameters mujocoParameters() {
-  auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) +
-                                             "/data/engine/mujoco.yaml");
+  auto loaded =
+      config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) + "/data/engine/mujoco.yaml");
   if (!loaded) {
     ADD_FAILURE() << loaded.error().message();
     return {};
@@ -78,11 +78,8 @@ EngineParameters mujocoParameters() {
 TEST(MujocoEngine, StandsTenSecondsWithTheEngineInTheLoop) {
   const StandRun run = standWithEngine(mujocoParameters(), 10.0);
   EXPECT_FALSE(run.fallen) << "fell at " << run.fall_time << " s";
-  // Not still: the torso sways slowly (period about 6 s, up to 0.08 rad) because the measured
-  // CoM is the target tilted by the sole's tilt, which does not see the hips give way
-  // (docs/engine.md). The bound pins today's sway.
-  EXPECT_LT(run.max_tilt, 0.1);
-  EXPECT_LT(run.com_drift, 0.02);
+  EXPECT_LT(run.max_tilt, 0.05);
+  EXPECT_LT(run.com_drift, 0.01);
 }
 
 TEST(MujocoEngine, TheLipmTunedDefaultsFallOnThisPlant) {
@@ -103,10 +100,12 @@ TEST(MujocoEngine, WalksForwardTenSecondsWithTheObserverFedBySensors) {
   NaoSimulation sim = std::move(created).value();
   sim.reset(engine->standingPose());
   const Eigen::Vector3d com0 = sim.comWorld();
-  WalkRequest request{0.1, 0.0, 0.0, true};
-  const int frames = static_cast<int>(std::lround(10.0 / naoV5().control_period));
+  const double period = naoV5().control_period;
+  const int frames = static_cast<int>(std::lround(10.0 / period));
   int used = 0;
   for (int k = 0; k < frames && !sim.fallen(); ++k) {
+    // Stands for 0.5 s, then walks (as `rstep walk` does).
+    const WalkRequest request{0.1, 0.0, 0.0, k * period >= 0.5};
     sim.step(engine->step(request, sim.sensors()).angles);
     used += engine->signals().measurement_used ? 1 : 0;
   }

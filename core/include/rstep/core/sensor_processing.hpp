@@ -70,7 +70,7 @@ enum class ComPivot : std::uint8_t {
 
 /// Which tilt the measured CoM (Fig. 1) and the orientation controller use.
 enum class TiltSource : std::uint8_t {
-  kTorso,        ///< the IMU's body angles as they are (the paper)
+  kTorso,  ///< the IMU's body angles as they are (the paper)
   /// The support sole's tilt: the IMU's body angles composed with the leg's forward kinematics
   /// of the measured joint angles (an rstep addition, docs/sensors.md). Compliant or lagging
   /// joints tilt the torso against the legs without the robot tipping; this tilt only shows
@@ -84,6 +84,10 @@ struct SensorParameters {
   int delay_frames = 3;                 ///< sensor delay d, 0..kMaxDelay [frames]
   ComPivot pivot = ComPivot::kSupportFoot;
   TiltSource tilt_source = TiltSource::kTorso;
+  /// First-order low-pass filters of the measurement residuals (measured - expected of frame
+  /// k-d), time constants [s], >= 0; 0: off (the paper). An rstep addition (docs/sensors.md).
+  double com_filter_time = 0.0;
+  double zmp_filter_time = 0.0;
   double control_period = 0.01;                    ///< [s], > 0 (timestamp fallback)
   double max_joint_angle = std::numbers::pi;       ///< [rad], > 0
   double max_body_angle = 0.5 * std::numbers::pi;  ///< [rad], in (0, pi]; beyond: lying down
@@ -164,6 +168,7 @@ class SensorProcessor {
 
   /// One frame; `out` is fully overwritten.
   void process(const SensorFrame& frame, const SensorContext& context, MeasuredState& out) noexcept;
+
   /// Forgets the history and every last valid value.
   void reset() noexcept;
 
@@ -183,6 +188,9 @@ class SensorProcessor {
     Eigen::Vector2d expected_zmp_world = Eigen::Vector2d::Zero();
   };
 
+  Eigen::Vector2d filtered(const Eigen::Vector2d& residual, double time_constant,
+                           Eigen::Vector2d& state, bool& have) const noexcept;
+
   SensorParameters parameters_;
   std::array<std::array<Eigen::Vector2d, kFsrCount>, kSideCount> fsr_{};
   std::array<Past, SensorParameters::kMaxDelay + 1> history_{};
@@ -198,6 +206,10 @@ class SensorProcessor {
   bool have_timestamp_ = false;
   Eigen::Vector2d last_com_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d last_zmp_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d com_residual_ = Eigen::Vector2d::Zero();  ///< filtered [m]
+  Eigen::Vector2d zmp_residual_ = Eigen::Vector2d::Zero();  ///< filtered [m]
+  bool have_com_residual_ = false;
+  bool have_zmp_residual_ = false;
 };
 
 }  // namespace rstep
