@@ -118,8 +118,8 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
 std::string mujocoWalkSummaryJson(const MujocoWalkResult& result);
 
 /// log.csv (the LIPM walk's columns, then com_true_z, com_vel_true_z, torso_tilt, cop_valid,
-/// sole_force_l/_r, impulse_x/y, fell, q_<Joint> (commanded), q_true_<Joint>), summary.json and
-/// the plots top, x, y in `dir` (created).
+/// sole_force_l/_r, impulse_x/y, q_true_<Joint> (the simulation's angles), fell, q_<Joint> (the
+/// command)), summary.json and the plots top, x, y in `dir` (created).
 Expected<WalkOutputs> writeMujocoWalkOutputs(const MujocoWalkResult& result,
                                              const std::filesystem::path& dir,
                                              const std::optional<std::filesystem::path>& gnuplot);
