@@ -71,6 +71,28 @@ TEST(StepModifier, DecidesGeOfLeadTimesErrorExactly) {
   }
 }
 
+TEST(StepModifier, DeadBandLeavesSmallAmountsToTheControllerAndAppliesLargeOnesWhole) {
+  StepModifierParameters p = wide();
+  const Errors e = comErrors(0.004, -0.002);
+  const double mx = ge(20, e[0]);
+  const double my = ge(20, e[1]);
+  ASSERT_GT(std::abs(mx), std::abs(my));
+  // Between the two amounts: x (the larger) is applied in full, y is not applied at all.
+  p.dead_band = 0.5 * (std::abs(mx) + std::abs(my));
+  StepModifier sm = makeModifier(p);
+  const std::vector<PlannedStep> steps{step(11, 1020), step(12, 1045)};
+  const Decision d = sm.decide(1000, e, steps);
+  ASSERT_EQ(d.count, 1);
+  EXPECT_EQ(d.items[0].axis, 0);
+  EXPECT_EQ(d.items[0].amount, mx);
+  EXPECT_EQ(sm.sum(11, 1), 0.0);
+  EXPECT_EQ(sm.sum(12, 1), 0.0);  // not deferred to a later step either
+  // At the dead band exactly: not applied.
+  p.dead_band = std::abs(mx);
+  StepModifier at = makeModifier(p);
+  EXPECT_EQ(at.decide(1000, e, steps).count, 0);
+}
+
 TEST(StepModifier, ZeroErrorDecidesNothing) {
   StepModifier sm = makeModifier(wide());
   const Decision d = sm.decide(0, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
@@ -336,6 +358,8 @@ TEST(StepModifier, InvalidParametersAreRefusedByName) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Case> cases{
       {[](auto& p) { p.kmax = 0; }, "step_modifier.kmax", "0"},
+      {[](auto& p) { p.dead_band = -0.001; }, "step_modifier.dead_band", "-0.001"},
+      {[nan](auto& p) { p.dead_band = nan; }, "step_modifier.dead_band", "nan"},
       {[](auto& p) { p.kmax = 17; }, "step_modifier.kmax", "17"},
       {[](auto& p) { p.kmax = -1; }, "step_modifier.kmax", "-1"},
       {[](auto& p) { p.mmax(0) = -0.01; }, "step_modifier.mmax_x", "-0.01"},

@@ -49,6 +49,7 @@ EngineParameters readEngine(MapReader root) {
     m.set("mmax", "m", q.mmax);
     m.set("min_lead", "frames", q.min_lead);
     m.set("max_lead", "frames", q.max_lead);
+    m.set("dead_band", "m", q.dead_band);
   });
   part(root, "walking", [&](MapReader& m) {
     WalkingParameters& w = p.walking;

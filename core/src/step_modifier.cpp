@@ -21,6 +21,9 @@ std::optional<Error> validate(const StepModifierParameters& p, int preview) {
   const std::string window = "2.." + std::to_string(preview + 1) +
                              " (frames; Ge(t0) exists for "
                              "t0 = 2..N+1)";
+  if (!std::isfinite(p.dead_band) || p.dead_band < 0.0 || p.dead_band > 1.0) {
+    return Error{"step_modifier.dead_band", formatValue(p.dead_band), "must be in [0, 1] (m)"};
+  }
   if (p.min_lead < 2 || p.min_lead > preview + 1) {
     return Error{"step_modifier.min_lead", std::to_string(p.min_lead), "must be in " + window};
   }
@@ -94,6 +97,7 @@ Decision StepModifier::decide(std::int64_t now, const std::array<Eigen::Vector3d
       if (t0 > max_lead_) break;  // beyond the preview: no later one fits
       if (t0 < parameters_.min_lead || step.veto[ax]) continue;      // too close or vetoed: defer
       const double m = gains_->ge(static_cast<int>(t0)).dot(e[ax]);  // Theorem 1, eq. (26)
+      if (std::abs(m) <= parameters_.dead_band) break;  // a small error: the controller's
       double& s = tracked_steps_[static_cast<std::size_t>(k)].sum[ax];
       if (std::abs(s + m) > parameters_.mmax(axis)) continue;  // too large for step k: defer
       s += m;

@@ -18,6 +18,7 @@ step_modifier:
   mmax: [0.05, 0.02]    # m, bound of the sum of modifications of one step (x, y)
   min_lead: 4           # frames, smallest T_k - now
   max_lead: 0           # frames, largest T_k - now (0: N - 1)
+  dead_band: 0.0        # m, amounts |Ge e| at or below are not applied (0: the paper)
 walking:
   frame_period: 0.01    # s
   step_duration: 0.25   # s

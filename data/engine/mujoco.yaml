@@ -11,3 +11,6 @@ sensors:
   tilt_source: support_sole   # the sole's tilt (IMU + measured leg angles), not the torso's
   com_filter_time: 0.03       # s, low-pass of the measurement residuals (breaks the loop
   zmp_filter_time: 0.03       # s   through the servos at 50 Hz; docs/engine.md)
+step_modifier:
+  dead_band: 0.01          # m: the observer's steady errors on this plant (servo compliance,
+                           # slip) would otherwise move every step (docs/engine.md)

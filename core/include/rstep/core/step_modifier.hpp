@@ -25,6 +25,10 @@ struct StepModifierParameters {
   /// Defaults: the published example's 3 < t0 < N. max_lead = 0 means N - 1.
   int min_lead = 4;
   int max_lead = 0;
+  /// An amount |m| = |Ge(t0) e| at or below this is not applied [m], >= 0: the controller
+  /// absorbs such errors as the paper's controller without Algorithm 1 does. 0: every error
+  /// moves steps (the paper). An rstep addition against steady observer errors (docs/engine.md).
+  double dead_band = 0.0;
 };
 
 /// A future step as the step modifier sees it.
