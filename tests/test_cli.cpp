@@ -483,6 +483,20 @@ TEST(CliWalk, WritesLogSummaryAndPlots) {
   EXPECT_EQ(readFile(dir.path() / "c" / "log.csv"), log);
 }
 
+// Runs `rstep <command> <case> --out <out>` for every case: each exits with 2, says on one line
+// of stderr what it names, and writes nothing at `out`.
+void expectRefused(const std::string& command,
+                   const std::vector<std::pair<std::string, std::string>>& cases,
+                   const fs::path& out) {
+  for (const auto& [args, named] : cases) {
+    const Outcome r = rstep(command + " " + args + " --out " + quote(out));
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1u) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
+  }
+}
+
 TEST(CliWalk, BadArgumentsExitTwoAndWriteNothing) {
   TempDir dir;
   const fs::path out = dir.path() / "walk";
@@ -499,12 +513,7 @@ TEST(CliWalk, BadArgumentsExitTwoAndWriteNothing) {
       {"--delay 99", "--delay"},
       {"--config /nonexistent.yaml", "nonexistent"},
       {"--controller fuzzy", "--controller"}};
-  for (const auto& [args, named] : cases) {
-    const Outcome r = rstep("walk " + args + " --out " + quote(out));
-    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
-    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
-  }
+  expectRefused("walk", cases, out);
 }
 
 #ifdef RSTEP_HAVE_MPC
@@ -574,13 +583,7 @@ TEST(CliWalkMujoco, BadArgumentsExitTwoAndWriteNothing) {
       {"--plant mujoco --config /nonexistent.yaml", "nonexistent"},
       {"--pendulum 1", "--plant mujoco"},
       {"--plant moon", "lipm or mujoco"}};
-  for (const auto& [args, named] : cases) {
-    const Outcome r = rstep("walk " + args + " --out " + quote(out));
-    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
-    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
-  }
+  expectRefused("walk", cases, out);
   // A video needs a display: without one the message says how to get one.
   const Outcome v =
       rstep("walk --plant mujoco --video " + quote(dir.path() / "v.mp4") + " --out " + quote(out),
@@ -659,13 +662,7 @@ TEST(CliExperiment, BadArgumentsExitTwoAndWriteNothing) {
       {"beam --speed 0", "--speed = 0"},
       {"push --config /nonexistent.yaml", "nonexistent"},
       {"push --robot /nonexistent.yaml", "nonexistent"}};
-  for (const auto& [args, named] : cases) {
-    const Outcome r = rstep("experiment " + args + " --out " + quote(out));
-    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
-    EXPECT_EQ(lines(r.err).size(), 1u) << args << "\n" << r.err;
-    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
-  }
+  expectRefused("experiment", cases, out);
   // A broken config file: its line named, nothing written.
   const fs::path broken = dir.path() / "broken.yaml";
   std::ofstream(broken) << "engine:\n  observer_feedback: [1\n";
