@@ -15,6 +15,7 @@
 #include <chrono>
 #include <vector>
 
+#include "rstep/config/engine_loader.hpp"
 #include "rstep/config/robot_loader.hpp"
 #include "rstep/core/walking_engine.hpp"
 #include "rstep/sim/lipm_robot.hpp"
@@ -74,14 +75,12 @@ double percentile(std::vector<double>& v, double q) {
   return v[i];
 }
 
-void BM_EngineFrame(benchmark::State& state) {
+void timeFrames(benchmark::State& state, const rstep::EngineParameters& parameters) {
   const Recording* r = recording();
   if (r == nullptr) {
     state.SkipWithError("data/robots/nao_v5.yaml not loadable");
     return;
   }
-  rstep::EngineParameters parameters = engineParameters();
-  parameters.com_iterations = static_cast<int>(state.range(0));
   auto engine = rstep::WalkingEngine::create(*robot(), parameters);
   if (!engine) {
     state.SkipWithError("engine");
@@ -113,6 +112,26 @@ void BM_EngineFrame(benchmark::State& state) {
   state.counters["frame_max_us"] = *std::max_element(ns.begin(), ns.end()) * 1e-3;
   state.counters["modifications"] = static_cast<double>(modifications);
 }
+
+void BM_EngineFrame(benchmark::State& state) {
+  rstep::EngineParameters parameters = engineParameters();
+  parameters.com_iterations = static_cast<int>(state.range(0));
+  timeFrames(state, parameters);
+}
 BENCHMARK(BM_EngineFrame)->ArgName("com_iterations")->Arg(1)->Arg(2);
+
+// The same replay with the simulated Nao's parameter set (data/engine/mujoco.yaml: the sole's
+// tilt from the leg's forward kinematics each frame, residual filters, Algorithm 1's dead band).
+void BM_EngineFrameMujocoParameters(benchmark::State& state) {
+  auto loaded = rstep::config::loadEngineParameters(RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml");
+  if (!loaded) {
+    state.SkipWithError("data/engine/mujoco.yaml not loadable");
+    return;
+  }
+  rstep::EngineParameters parameters = *loaded;
+  parameters.sensors.delay_frames = 0;  // as the recording
+  timeFrames(state, parameters);
+}
+BENCHMARK(BM_EngineFrameMujocoParameters);
 
 }  // namespace
