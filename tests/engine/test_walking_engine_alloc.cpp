@@ -7,14 +7,15 @@
 
 #include "counting_new.hpp"
 #include "kinematics_test_support.hpp"
+#include "rstep/config/engine_loader.hpp"
 #include "rstep/core/walking_engine.hpp"
 #include "rstep/sim/lipm_robot.hpp"
 
 namespace rstep {
 namespace {
 
-TEST(WalkingEngineAllocation, StepAllocatesNothing) {
-  EngineParameters parameters;
+/// Walks, turns, stops, is pushed and gets bad sensors; counts the allocations of step().
+void expectNoAllocation(EngineParameters parameters) {
   parameters.sensors.delay_frames = 0;
   auto engine = WalkingEngine::create(test::naoV5(), parameters);
   ASSERT_TRUE(engine);
@@ -44,6 +45,16 @@ TEST(WalkingEngineAllocation, StepAllocatesNothing) {
   const long after = test::allocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_GT(modified, 0);  // the pushes made Algorithm 1 act
+}
+
+TEST(WalkingEngineAllocation, StepAllocatesNothing) { expectNoAllocation(EngineParameters{}); }
+
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheSimulatedNaosParameters) {
+  // data/engine/mujoco.yaml: the sole's tilt, residual filters, Algorithm 1's dead band.
+  auto loaded = config::loadEngineParameters(RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  loaded->modifier.dead_band = 0.002;  // small enough for the LIPM robot's pushes to act
+  expectNoAllocation(*loaded);
 }
 
 }  // namespace
