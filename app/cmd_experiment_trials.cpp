@@ -154,6 +154,7 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
     auto loaded = config::loadEngineParameters(f.config);
     if (!loaded) return fail(app, loaded.error(), kExitUsage);
     parameters = *loaded;
+    options.parameters_source = "`" + f.config + "`";
   }
   const std::string name = ex::trialExperimentName(experiment);
   if (f.video) {

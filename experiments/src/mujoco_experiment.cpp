@@ -461,7 +461,8 @@ std::string resultsMarkdown(const TrialExperimentResult& result, bool plots_rend
                  " trials per configuration, alternating (trial i uses configuration i mod " +
                  std::to_string(result.configurations.size()) + "), seed " +
                  std::to_string(o.seed) + ", " + formatValue(o.duration.value_or(0)) +
-                 " s per trial; the simulated Nao in MuJoCo 2.2.2 (docs/experiments.md).");
+                 " s per trial; engine parameters: " + o.parameters_source +
+                 "; the simulated Nao in MuJoCo 2.2.2 (docs/experiments.md).");
   std::vector<std::vector<std::string>> rows;
   for (const ConfigurationOutcome& c : result.outcomes) {
     rows.push_back({c.configuration.name, std::to_string(c.trials), std::to_string(c.falls),

@@ -87,6 +87,8 @@ struct TrialExperimentOptions {
   std::optional<double> window;
 
   MujocoSensorNoise noise;
+  /// Where the engine parameters came from (e.g. the --config file), for results.md.
+  std::string parameters_source = "the library defaults";
   /// Render the first trial of each configuration into <video_dir>/video_<configuration>.mp4
   /// (on the calling thread; needs an X display and ffmpeg).
   std::optional<std::filesystem::path> video_dir;
