@@ -269,15 +269,18 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     options.experiment = ex::TrialExperiment::kPush;
     options.trials = 1;  // per configuration: trial 0 reactive, trial 1 not
     options.jobs = 2;
-    const EngineParameters parameters;
-    auto result = ex::runTrialExperiment(*robot, parameters, options);
+    auto parameters = loadEngineParametersOr("", defaultMujocoEngineFile());
+    if (!parameters) return fail(app, parameters.error(), kExitUsage);
+    options.parameters_source = "`data/engine/mujoco.yaml`";
+    auto result = ex::runTrialExperiment(*robot, *parameters, options);
     if (!result) return fail(app, result.error(), kExitFailure);
     auto outputs = ex::writeTrialOutputs(*result, dir / "mujoco-push", gnuplot);
     if (!outputs) return fail(app, outputs.error(), kExitFailure);
     md.heading(2, "Walking engine on the MuJoCo Nao: a push with and without reactive stepping")
         .paragraph(
             "`rstep experiment push --trials 1` (the paper's experiment C, docs/experiments.md): "
-            "the walking engine with the library's default parameters in closed loop with the "
+            "the walking engine with the simulated Nao's parameter set (data/engine/mujoco.yaml, "
+            "docs/engine.md) in closed loop with the "
             "simulated Nao in MuJoCo 2.2.2, walking at 0.1 m/s; a force of 20 N for 0.1 s "
             "(2 N s) on the torso from the front, starting in [6.5, 7.0) s (drawn per trial). "
             "A fall is a torso tilt over 45 deg or a body other than a sole on the ground. Data: "

@@ -149,13 +149,11 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
   const fs::path robot_file = f.robot.empty() ? defaultRobotFile() : fs::path(f.robot);
   auto robot = config::loadRobotDescription(robot_file);
   if (!robot) return fail(app, robot.error(), kExitUsage);
-  EngineParameters parameters;
-  if (!f.config.empty()) {
-    auto loaded = config::loadEngineParameters(f.config);
-    if (!loaded) return fail(app, loaded.error(), kExitUsage);
-    parameters = *loaded;
-    options.parameters_source = "`" + f.config + "`";
-  }
+  auto loaded = loadEngineParametersOr(f.config, defaultMujocoEngineFile());
+  if (!loaded) return fail(app, loaded.error(), kExitUsage);
+  const EngineParameters parameters = *loaded;
+  options.parameters_source =
+      "`" + (f.config.empty() ? std::string("data/engine/mujoco.yaml") : f.config) + "`";
   const std::string name = ex::trialExperimentName(experiment);
   if (f.video) {
     if (auto why = videoUnavailable("--video", "", "rstep experiment " + name + " --video ...")) {
@@ -240,7 +238,8 @@ Command addTrialCommand(CLI::App& experiment, ex::TrialExperiment kind,
       ->capture_default_str();
   app->add_option("--out", f->out, "output directory (default out/experiment-" + name + ")")
       ->type_name("DIR");
-  app->add_option("--config", f->config, "engine parameters (YAML); default: the library's")
+  app->add_option("--config", f->config,
+                  "engine parameters (YAML); default: data/engine/mujoco.yaml")
       ->type_name("FILE");
   app->add_option("--robot", f->robot, "robot description (default data/robots/nao_v5.yaml)")
       ->type_name("FILE");

@@ -26,10 +26,22 @@ namespace rstep::app {
 namespace ex = rstep::experiments;
 namespace fs = std::filesystem;
 
-fs::path defaultRobotFile() {
-  const fs::path relative = "data/robots/nao_v5.yaml";
+namespace {
+/// A file shipped with rstep: relative to the current directory, else the source tree's.
+fs::path shippedFile(const fs::path& relative) {
   if (fs::exists(relative)) return relative;
   return fs::path(RSTEP_SOURCE_DIR) / relative;
+}
+}  // namespace
+
+fs::path defaultRobotFile() { return shippedFile("data/robots/nao_v5.yaml"); }
+
+fs::path defaultMujocoEngineFile() { return shippedFile("data/engine/mujoco.yaml"); }
+
+Expected<EngineParameters> loadEngineParametersOr(const std::string& config,
+                                                  const fs::path& fallback) {
+  if (config.empty() && fallback.empty()) return EngineParameters{};
+  return config::loadEngineParameters(config.empty() ? fallback : fs::path(config));
 }
 
 Expected<std::vector<double>> parseNumbers(const std::string& text, const std::string& what,
@@ -397,7 +409,7 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("FILE");
   app->add_option("--config", o->config,
                   "engine parameters (YAML, e.g. data/engine/default.yaml); default: the "
-                  "library's")
+                  "library's (lipm), data/engine/mujoco.yaml (mujoco)")
       ->type_name("FILE");
   app->add_option("--out", o->out, "output directory (created)")
       ->capture_default_str()
@@ -493,12 +505,11 @@ Command addWalkCommand(CLI::App& parent) {
                       kExitUsage);
 #endif
         }
-        EngineParameters parameters;
-        if (!o->config.empty()) {
-          auto loaded = config::loadEngineParameters(o->config);
-          if (!loaded) return fail(*app, loaded.error(), kExitUsage);
-          parameters = *loaded;
-        }
+        // The MuJoCo plant's default is its own parameter set (docs/engine.md).
+        auto loaded = loadEngineParametersOr(o->config,
+                                             mujoco_plant ? defaultMujocoEngineFile() : fs::path());
+        if (!loaded) return fail(*app, loaded.error(), kExitUsage);
+        const EngineParameters parameters = *loaded;
 #ifdef RSTEP_HAVE_MUJOCO
         if (mujoco_plant) {
           return runMujocoWalkCommand(*app, options, delay->count() > 0, m, *robot, parameters,

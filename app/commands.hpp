@@ -11,6 +11,7 @@
 
 #include "rstep/core/expected.hpp"
 #include "rstep/core/preview_gains.hpp"
+#include "rstep/core/walking_engine.hpp"
 #include "rstep/experiments/lipm_example_output.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 
@@ -72,6 +73,12 @@ std::string describeOutputs(const experiments::LipmOutputs& outputs);
 
 /// The robot description shipped with rstep: ./data/robots/nao_v5.yaml, else the source tree's.
 std::filesystem::path defaultRobotFile();
+/// The engine parameters of every MuJoCo run (data/engine/mujoco.yaml, found the same way).
+std::filesystem::path defaultMujocoEngineFile();
+/// The engine parameters of `config` (a YAML file); when it is empty those of `fallback`, when
+/// that is empty too the library's defaults. Errors name the file.
+Expected<EngineParameters> loadEngineParametersOr(const std::string& config,
+                                                  const std::filesystem::path& fallback);
 
 /// gnuplot on PATH, or nothing after printing the warning that plots are skipped.
 std::optional<std::filesystem::path> findGnuplotOrWarn();

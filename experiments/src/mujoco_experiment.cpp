@@ -519,7 +519,10 @@ Expected<TrialOutputs> writeTrialOutputs(const TrialExperimentResult& result,
     // Around the hit; the whole run when there is none (the beam) or the run ended before it.
     const bool around = has_hit && !log.rows.empty() && log.rows.back().signals.time > t.hit_time;
     const double from = around ? t.hit_time - 1.0 : -1e9;
-    const double to = around ? t.hit_time + 2.5 : 1e9;
+    // Until the fall: tipped over, the engine's estimates are meaningless
+    // (they run away by metres) and would hide the part that matters.
+    double to = around ? t.hit_time + 2.5 : 1e9;
+    if (t.summary.walk.fell) to = std::min(to, t.summary.walk.fall_time);
     Series measured{"measured CoM", {}, {}, true, "#8c564b", 2.0};
     Series observed{"observed CoM", {}, {}, false, "#d62728", 2.0};
     Series truth{"true CoM (simulation)", {}, {}, false, "black", 1.0};
