@@ -22,6 +22,14 @@ Eigen::Matrix3d bodyRotation(const Eigen::Vector2d& body_angle) noexcept {
       .toRotationMatrix();
 }
 
+Eigen::Vector2d tiltInWorld(const Eigen::Vector2d& tilt, double yaw) noexcept {
+  if (yaw == 0.0 || !tilt.allFinite() || !std::isfinite(yaw)) return tilt;
+  const Eigen::Vector3d z = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            (bodyRotation(tilt) * Eigen::Vector3d::UnitZ());
+  // bodyRotation(r, p) e_z = (cos r sin p, -sin r, cos r cos p).
+  return {std::atan2(-z.y(), std::hypot(z.x(), z.z())), std::atan2(z.x(), z.z())};
+}
+
 SwingFootCommand compensateTilt(const Eigen::Vector3d& support_world,
                                 const Eigen::Vector3d& target_world, double yaw_world,
                                 const Eigen::Vector2d& body_angle) noexcept {

@@ -463,7 +463,7 @@ Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(
   }
   const Eigen::Vector3d z =
       bodyRotation(imu) * kinematics.soleInTorso(side, leg).linear() * Eigen::Vector3d::UnitZ();
-  return {std::atan2(-z.y(), std::hypot(z.x(), z.z())), std::atan2(z.x(), z.z())};
+  return {std::atan2(-z.y(), std::hypot(z.x(), z.z())), std::atan2(z.x(), z.z())};  // heading frame
 }
 
 bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& support, int axis,
@@ -588,12 +588,17 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   }
 
   // 3. Sensors: compared with what was commanded for this frame.
-  if (p.sensors.tilt_source == TiltSource::kSupportSole) {
+  // The IMU's angles (and the sole's tilt) are about the torso's axes; the processor and the
+  // orientation controller rotate about the world's: turn them by the torso's heading.
+  {
     SensorFrame tilted = sensor_frame;
-    tilted.body_angle = supportSoleTilt(sensor_frame);
+    if (p.sensors.tilt_source == TiltSource::kSupportSole) {
+      tilted.body_angle = supportSoleTilt(sensor_frame);
+    }
+    const double heading =
+        meanYaw(context.foot_world[0].yaw_world, context.foot_world[1].yaw_world);
+    tilted.body_angle = tiltInWorld(tilted.body_angle, heading);
     sensors.process(tilted, context, measured);
-  } else {
-    sensors.process(sensor_frame, context, measured);
   }
   // A CoP without a foot that should carry weight is biased towards the other foot: the
   // observer is better off without it (open loop on the ZMP channel this frame).

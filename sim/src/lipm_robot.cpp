@@ -229,7 +229,13 @@ void LipmRobot::synthesize(const JointAngles& joints) noexcept {
     }
     if (loaded > 0) pivot /= loaded;
   }
-  const Eigen::Vector2d phi = bodyAngleFor(pivot, c.com_target, m.com_world);
+  // The tilt about the world's axes, then as an IMU on the torso reports it: about the torso's
+  // axes, the torso turned by the heading between the commanded feet.
+  const double heading =
+      c.foot[0].yaw_world +
+      0.5 * std::remainder(c.foot[1].yaw_world - c.foot[0].yaw_world, 2.0 * std::numbers::pi);
+  const Eigen::Vector2d phi =
+      tiltInHeading(bodyAngleFor(pivot, c.com_target, m.com_world), heading);
   const double dt = plant_.parameters().dt;
   sensors_.body_angle = phi;
   sensors_.gyro_torso = {(phi.x() - last_body_angle_.x()) / dt,

@@ -45,6 +45,17 @@ std::optional<Error> validate(const OrientationParameters& parameters);
 /// R(phi) = Ry(pitch) Rx(roll), phi = (roll, pitch) [rad].
 Eigen::Matrix3d bodyRotation(const Eigen::Vector2d& body_angle) noexcept;
 
+/// The tilt (roll, pitch) about the world's axes that tilts the vertical as `tilt` about the axes
+/// of a frame turned by `yaw` about the vertical does: an IMU's body angles are about the torso's
+/// own axes (R = Rz(yaw) Ry(pitch) Rx(roll)), Fig. 1 and the orientation controller rotate
+/// about the world's. Exact: the vertical Rz(yaw) bodyRotation(tilt) e_z, then the (roll, pitch)
+/// whose bodyRotation maps e_z there. yaw = 0 returns `tilt` unchanged.
+Eigen::Vector2d tiltInWorld(const Eigen::Vector2d& tilt, double yaw) noexcept;
+/// The inverse: world-axes tilt to the tilt about the axes of a frame turned by `yaw`.
+inline Eigen::Vector2d tiltInHeading(const Eigen::Vector2d& tilt_world, double yaw) noexcept {
+  return tiltInWorld(tilt_world, -yaw);
+}
+
 /// Step 1: the commanded swing-foot pose that lands at `target_world` (sole origin) with heading
 /// `yaw_world` and a sole parallel to the ground, when the body is tilted by `body_angle`
 /// about `support_world` (the support foot's sole origin).
