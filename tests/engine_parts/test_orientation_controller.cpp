@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "rstep/core/orientation_controller.hpp"
 
@@ -144,6 +145,32 @@ TEST(OrientationController, ParametersAreValidatedByName) {
   }
   EXPECT_TRUE(OrientationController::create({0.7, 0.0}).hasValue());
   EXPECT_TRUE(OrientationController::create({}).hasValue());
+}
+
+}  // namespace
+}  // namespace rstep
+
+namespace rstep {
+namespace {
+
+TEST(OrientationController, TiltAboutTheTorsosAxesTurnsWithTheHeading) {
+  const Eigen::Vector2d tilt{0.03, 0.1};  // roll, pitch about the torso's axes
+  // Heading 0: unchanged, bit for bit.
+  EXPECT_EQ(tiltInWorld(tilt, 0.0), tilt);
+  // The vertical tilted about the torso's axes, the torso turned by the heading: the same as the
+  // world-axes tilt found.
+  for (double yaw : {0.4, std::numbers::pi / 2, -2.5}) {
+    const Eigen::Vector3d expected = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                     (bodyRotation(tilt) * Eigen::Vector3d::UnitZ());
+    const Eigen::Vector2d world = tiltInWorld(tilt, yaw);
+    EXPECT_LT((bodyRotation(world) * Eigen::Vector3d::UnitZ() - expected).norm(), 1e-15) << yaw;
+    EXPECT_LT((tiltInHeading(world, yaw) - tilt).norm(), 1e-15) << yaw;
+  }
+  // Facing +y (yaw 90 deg), leaning forward (pitch) leans towards +y: about the world's x axis,
+  // a negative roll.
+  const Eigen::Vector2d forward = tiltInWorld({0.0, 0.1}, std::numbers::pi / 2);
+  EXPECT_NEAR(forward.x(), -0.1, 1e-15);
+  EXPECT_NEAR(forward.y(), 0.0, 1e-15);
 }
 
 }  // namespace

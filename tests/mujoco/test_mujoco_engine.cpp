@@ -2,6 +2,8 @@
 // sensors in, joint command out, at the control period.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <string>
 
 #include "mujoco_test_support.hpp"
@@ -89,30 +91,64 @@ TEST(MujocoEngine, TheLipmTunedDefaultsFallOnThisPlant) {
   EXPECT_TRUE(run.fallen);
 }
 
-TEST(MujocoEngine, WalksForwardTenSecondsWithTheObserverFedBySensors) {
+/// Walks for `seconds` (standing for the first 0.5 s) at `speed` with the observer fed by the
+/// sensors; the world displacement of the CoM and the torso's yaw at the end, or the fall time.
+struct WalkRun {
+  bool fallen = false;
+  double fall_time = 0;
+  Eigen::Vector2d moved = Eigen::Vector2d::Zero();
+  double yaw = 0;
+  int used = 0;  ///< frames in which the observer was fed
+};
+
+WalkRun walkWithEngine(const Eigen::Vector3d& speed, double seconds) {
   const EngineParameters parameters = mujocoParameters();
+  WalkRun run;
   auto engine = WalkingEngine::create(naoV5(), parameters);
-  ASSERT_TRUE(engine.hasValue()) << engine.error().message();
+  if (!engine) {
+    ADD_FAILURE() << engine.error().message();
+    return run;
+  }
   mujoco::SimulationOptions options;
   options.delay_frames = parameters.sensors.delay_frames;
   auto created = NaoSimulation::create(naoV5(), options);
-  ASSERT_TRUE(created.hasValue()) << created.error().message();
+  if (!created) {
+    ADD_FAILURE() << created.error().message();
+    return run;
+  }
   NaoSimulation sim = std::move(created).value();
   sim.reset(engine->standingPose());
   const Eigen::Vector3d com0 = sim.comWorld();
   const double period = naoV5().control_period;
-  const int frames = static_cast<int>(std::lround(10.0 / period));
-  int used = 0;
+  const int frames = static_cast<int>(std::lround(seconds / period));
   for (int k = 0; k < frames && !sim.fallen(); ++k) {
-    // Stands for 0.5 s, then walks (as `rstep walk` does).
-    const WalkRequest request{0.1, 0.0, 0.0, k * period >= 0.5};
+    const WalkRequest request{speed.x(), speed.y(), speed.z(), k * period >= 0.5};
     sim.step(engine->step(request, sim.sensors()).angles);
-    used += engine->signals().measurement_used ? 1 : 0;
+    run.used += engine->signals().measurement_used ? 1 : 0;
   }
-  EXPECT_FALSE(sim.fallen()) << "fell at " << sim.fallTime().value_or(0) << " s";
-  EXPECT_GT(used, frames / 2);  // the observer was fed
+  run.fallen = sim.fallen();
+  run.fall_time = sim.fallTime().value_or(0);
+  run.moved = (sim.comWorld() - com0).head<2>();
+  const Eigen::Matrix3d r = sim.torsoWorld().linear();
+  run.yaw = std::atan2(r(1, 0), r(0, 0));
+  return run;
+}
+
+TEST(MujocoEngine, TurnsTenSecondsWithTheObserverFedBySensors) {
+  // Fell at 6.8 s while the IMU's angles were taken about the world's axes.
+  const WalkRun run = walkWithEngine({0.0, 0.0, 0.3}, 10.0);
+  EXPECT_FALSE(run.fallen) << "fell at " << run.fall_time << " s";
+  EXPECT_GT(run.used, 500);
+  // 9.5 s at 0.3 rad/s is 2.85 rad: the torso's yaw wrapped to (-pi, pi], within 0.5 rad.
+  EXPECT_LT(std::abs(std::remainder(run.yaw - 2.85, 2.0 * std::numbers::pi)), 0.5) << run.yaw;
+}
+
+TEST(MujocoEngine, WalksForwardTenSecondsWithTheObserverFedBySensors) {
+  const WalkRun run = walkWithEngine({0.1, 0.0, 0.0}, 10.0);
+  EXPECT_FALSE(run.fallen) << "fell at " << run.fall_time << " s";
+  EXPECT_GT(run.used, 500);  // the observer was fed
   // Forward, if slower than requested (feet slip; docs/engine.md).
-  EXPECT_GT(sim.comWorld().x() - com0.x(), 0.4);
+  EXPECT_GT(run.moved.x(), 0.4);
 }
 
 }  // namespace
