@@ -22,12 +22,15 @@ Eigen::Matrix3d bodyRotation(const Eigen::Vector2d& body_angle) noexcept {
       .toRotationMatrix();
 }
 
-Eigen::Vector2d tiltInWorld(const Eigen::Vector2d& tilt, double yaw) noexcept {
-  if (yaw == 0.0 || !tilt.allFinite() || !std::isfinite(yaw)) return tilt;
-  const Eigen::Vector3d z = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                            (bodyRotation(tilt) * Eigen::Vector3d::UnitZ());
+Eigen::Vector2d tiltOf(const Eigen::Vector3d& z) noexcept {
   // bodyRotation(r, p) e_z = (cos r sin p, -sin r, cos r cos p).
   return {std::atan2(-z.y(), std::hypot(z.x(), z.z())), std::atan2(z.x(), z.z())};
+}
+
+Eigen::Vector2d tiltInWorld(const Eigen::Vector2d& tilt, double yaw) noexcept {
+  if (yaw == 0.0 || !tilt.allFinite() || !std::isfinite(yaw)) return tilt;
+  return tiltOf(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                (bodyRotation(tilt) * Eigen::Vector3d::UnitZ()));
 }
 
 SwingFootCommand compensateTilt(const Eigen::Vector3d& support_world,

@@ -463,7 +463,7 @@ Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(
   }
   const Eigen::Vector3d z =
       bodyRotation(imu) * kinematics.soleInTorso(side, leg).linear() * Eigen::Vector3d::UnitZ();
-  return {std::atan2(-z.y(), std::hypot(z.x(), z.z())), std::atan2(z.x(), z.z())};  // heading frame
+  return tiltOf(z);  // in the heading frame
 }
 
 bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& support, int axis,

@@ -45,6 +45,9 @@ std::optional<Error> validate(const OrientationParameters& parameters);
 /// R(phi) = Ry(pitch) Rx(roll), phi = (roll, pitch) [rad].
 Eigen::Matrix3d bodyRotation(const Eigen::Vector2d& body_angle) noexcept;
 
+/// The (roll, pitch) whose bodyRotation() maps the vertical e_z onto the unit vector `z`.
+Eigen::Vector2d tiltOf(const Eigen::Vector3d& z) noexcept;
+
 /// The tilt (roll, pitch) about the world's axes that tilts the vertical as `tilt` about the axes
 /// of a frame turned by `yaw` about the vertical does: an IMU's body angles are about the torso's
 /// own axes (R = Rz(yaw) Ry(pitch) Rx(roll)), Fig. 1 and the orientation controller rotate

@@ -168,7 +168,6 @@ class SensorProcessor {
 
   /// One frame; `out` is fully overwritten.
   void process(const SensorFrame& frame, const SensorContext& context, MeasuredState& out) noexcept;
-
   /// Forgets the history and every last valid value.
   void reset() noexcept;
 
