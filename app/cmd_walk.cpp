@@ -234,6 +234,7 @@ struct MujocoFlags {
   double pendulum_azimuth_deg = 180;
   std::string beam;  ///< X[,Y[,YAW]]
   double beam_length = 1.0;
+  std::optional<double> torque_scale;
   ex::MujocoSensorNoise noise;
 };
 
@@ -261,6 +262,7 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
   options.observer = walk.observer;
   options.seed = walk.seed;
   options.noise = flags.noise;
+  options.torque_scale = flags.torque_scale;
   if (delay_given) parameters.sensors.delay_frames = walk.delay_frames;
   if (!flags.pendulum.empty()) {
     // T[:MOMENTUM]: release time [s], bob momentum at the hit [N s].
@@ -433,6 +435,9 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("X[,Y[,YAW]]");
   app->add_option("--beam-length", mf.beam_length, "mujoco: length of the beam (m)")
       ->capture_default_str();
+  app->add_option("--torque-scale", mf.torque_scale,
+                  "mujoco: the leg motors' torque limit as a multiple of the description's "
+                  "max_torque (default 3, docs/simulation.md)");
   app->add_option("--joint-noise", mf.noise.joint, "mujoco: encoder noise, std (rad)")
       ->capture_default_str();
   app->add_option("--body-angle-noise", mf.noise.body_angle, "mujoco: body angle noise, std (rad)")
@@ -453,8 +458,10 @@ Command addWalkCommand(CLI::App& parent) {
           return fail(*app, "--plant = '" + o->plant + "': must be lipm or mujoco", kExitUsage);
         }
         const MujocoFlags& m = o->mujoco;
-        if (!mujoco_plant && (!m.video.empty() || !m.pendulum.empty() || !m.beam.empty())) {
-          return fail(*app, "--video, --pendulum and --beam need --plant mujoco", kExitUsage);
+        if (!mujoco_plant && (!m.video.empty() || !m.pendulum.empty() || !m.beam.empty() ||
+                              m.torque_scale)) {
+          return fail(*app, "--video, --pendulum, --beam and --torque-scale need --plant mujoco",
+                      kExitUsage);
         }
         if (mujoco_plant && o->controller != "preview") {
           return fail(*app,

@@ -581,6 +581,8 @@ TEST(CliWalkMujoco, BadArgumentsExitTwoAndWriteNothing) {
       {"--plant mujoco --com-noise 0.01", "--com-noise"},
       {"--plant mujoco --controller mpc", "--controller"},
       {"--plant mujoco --config /nonexistent.yaml", "nonexistent"},
+      {"--plant mujoco --torque-scale 20", "mujoco.torque_scale = 20"},
+      {"--torque-scale 2", "--plant mujoco"},
       {"--pendulum 1", "--plant mujoco"},
       {"--plant moon", "lipm or mujoco"}};
   expectRefused("walk", cases, out);

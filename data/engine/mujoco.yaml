@@ -9,8 +9,8 @@ preview:
   ro: [1.0, 1.0]
 sensors:
   tilt_source: support_sole   # the sole's tilt (IMU + measured leg angles), not the torso's
-  com_filter_time: 0.03       # s, low-pass of the measurement residuals (breaks the loop
-  zmp_filter_time: 0.03       # s   through the servos at 50 Hz; docs/engine.md)
+  com_filter_time: 0.05       # s, low-pass of the CoM residual
+  zmp_filter_time: 0.12       # s, of the ZMP residual (breaks the loop through the servos; docs/engine.md)
 step_modifier:
   dead_band: 0.01          # m: the observer's steady errors on this plant (servo compliance,
                            # slip) would otherwise move every step (docs/engine.md)

@@ -131,6 +131,7 @@ Expected<mujoco::SimulationOptions> simulationOptions(const EngineParameters& pa
   so.fsr_noise = options.noise.fsr;
   so.pushes = options.pushes;
   so.model.beam = options.beam;
+  if (options.torque_scale) so.model.torque_scale = *options.torque_scale;
   if (options.pendulum) {
     so.model.pendulum = mujoco::PendulumOptions{};
     so.pendulum_release = options.pendulum;

@@ -103,10 +103,11 @@ TEST(MujocoModel, LoadsInMujoco222WithTheNaosJointsAndActuators) {
       EXPECT_GE(id, 0) << kJointNames[i];
     }
   }
-  // Torque limits from the description (leg joints).
+  // Torque limits: the description's (nominal) torques of the leg joints times torque_scale.
   const int knee = mj_name2id(m, mjOBJ_ACTUATOR, "RKneePitch");
   EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * knee + 1],
-                   *naoV5().legs.joints[index(LegJoint::kKneePitch)].max_torque);
+                   *naoV5().legs.joints[index(LegJoint::kKneePitch)].max_torque *
+                       options.torque_scale);
   // The right HipRoll range is the mirror image of the left one.
   const int rroll = mj_name2id(m, mjOBJ_JOINT, "RHipRoll");
   EXPECT_DOUBLE_EQ(m->jnt_range[2 * rroll], -naoV5().legs.joints[index(LegJoint::kHipRoll)].max);
@@ -186,6 +187,13 @@ TEST(MujocoModel, BadOptionsAreRefusedWithTheirNameValueAndRange) {
   e = mujoco::validate(o);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->parameter, "mujoco.timestep");
+
+  o = ModelOptions{};
+  o.torque_scale = 20;
+  e = mujoco::validate(o);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->parameter, "mujoco.torque_scale");
+  EXPECT_NE(e->allowed.find("[0.1, 10]"), std::string::npos) << e->message();
 
   o = ModelOptions{};
   o.beam = mujoco::BeamOptions{};

@@ -277,7 +277,7 @@ class Writer {
       const Joint jt = static_cast<Joint>(i);
       if (jt == Joint::kLHand || jt == Joint::kRHand || jt == Joint::kRHipYawPitch) continue;
       const JointDescription j = jointOf(jt);
-      const double torque = j.max_torque.value_or(o_.arm_head_max_torque);
+      const double torque = j.max_torque ? *j.max_torque * o_.torque_scale : o_.arm_head_max_torque;
       out_ << "    <position name=\"" << kJointNames[i] << "\" joint=\"" << kJointNames[i]
            << "\" kp=\"" << num(o_.kp) << "\" ctrlrange=\"" << num(j.min) << " " << num(j.max)
            << "\" forcerange=\"" << num(-torque) << " " << num(torque) << "\"/>\n";
@@ -345,6 +345,7 @@ std::optional<Error> validate(const ModelOptions& o) {
   if (auto e = checkRange("kp", o.kp, 0, 1000, true, "N m/rad")) return e;
   if (auto e = checkRange("damping", o.damping, 0, 100, false, "N m s/rad")) return e;
   if (auto e = checkRange("armature", o.armature, 0, 1, false, "kg m^2")) return e;
+  if (auto e = checkRange("torque_scale", o.torque_scale, 0.1, 10, false, "1")) return e;
   if (auto e = checkRange("frictionloss", o.frictionloss, 0, 10, false, "N m")) return e;
   if (auto e = checkRange("foot_friction", o.foot_friction, 0.05, 5, false, "1")) return e;
   if (auto e = checkRange("arm_head_max_torque", o.arm_head_max_torque, 0, 100, true, "N m")) {

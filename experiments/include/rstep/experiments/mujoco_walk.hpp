@@ -49,6 +49,9 @@ struct MujocoWalkOptions {
   /// The pendulum (mujoco::PendulumOptions defaults: 1 kg, 0.5 m) released as given.
   std::optional<mujoco::PendulumRelease> pendulum;
   std::optional<mujoco::BeamOptions> beam;  ///< a bar on the floor
+  /// The model's leg torque limits / the description's (mujoco::ModelOptions::torque_scale,
+  /// refused as "mujoco.torque_scale"); nullopt: the model's default.
+  std::optional<double> torque_scale;
   /// Renders the run into this MP4 (needs an X display and ffmpeg; mujoco::VideoRecorder).
   std::optional<std::filesystem::path> video;
   mujoco::VideoOptions video_options;

@@ -58,6 +58,8 @@ struct ModelOptions {
   double armature = 0.003;           ///< reflected rotor inertia [kg m^2], [0, 1]
   double frictionloss = 0.0;         ///< joint dry friction [N m], [0, 10]
   double foot_friction = 1.0;        ///< sliding friction of soles, floor, beam, [0.05, 5]
+  double torque_scale = 3.0;         ///< servo torque limit / the description's max_torque,
+                                     ///< [0.1, 10]
   double arm_head_max_torque = 1.5;  ///< torque limit where the description has none [N m],
                                      ///< (0, 100]
   std::optional<BeamOptions> beam;
