@@ -458,8 +458,8 @@ Command addWalkCommand(CLI::App& parent) {
           return fail(*app, "--plant = '" + o->plant + "': must be lipm or mujoco", kExitUsage);
         }
         const MujocoFlags& m = o->mujoco;
-        if (!mujoco_plant && (!m.video.empty() || !m.pendulum.empty() || !m.beam.empty() ||
-                              m.torque_scale)) {
+        if (!mujoco_plant &&
+            (!m.video.empty() || !m.pendulum.empty() || !m.beam.empty() || m.torque_scale)) {
           return fail(*app, "--video, --pendulum, --beam and --torque-scale need --plant mujoco",
                       kExitUsage);
         }
