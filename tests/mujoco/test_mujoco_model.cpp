@@ -105,9 +105,9 @@ TEST(MujocoModel, LoadsInMujoco222WithTheNaosJointsAndActuators) {
   }
   // Torque limits: the description's (nominal) torques of the leg joints times torque_scale.
   const int knee = mj_name2id(m, mjOBJ_ACTUATOR, "RKneePitch");
-  EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * knee + 1],
-                   *naoV5().legs.joints[index(LegJoint::kKneePitch)].max_torque *
-                       options.torque_scale);
+  EXPECT_DOUBLE_EQ(
+      m->actuator_forcerange[2 * knee + 1],
+      *naoV5().legs.joints[index(LegJoint::kKneePitch)].max_torque * options.torque_scale);
   // The right HipRoll range is the mirror image of the left one.
   const int rroll = mj_name2id(m, mjOBJ_JOINT, "RHipRoll");
   EXPECT_DOUBLE_EQ(m->jnt_range[2 * rroll], -naoV5().legs.joints[index(LegJoint::kHipRoll)].max);
