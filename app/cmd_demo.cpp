@@ -186,24 +186,26 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 
   // The walking engine on the LIPM robot: one push, once without and once with Algorithm 1.
   stage(4, count,
-        "walking engine on the LIPM robot: a 0.8 Ns push backwards, without and with "
+        "walking engine on the LIPM robot: a 2 Ns push from the front, without and with "
         "reactive stepping");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);
     md.heading(2, "Walking engine on the LIPM robot: a push with and without reactive stepping")
         .paragraph(
-            "`rstep walk --plant lipm --speed 0.1,0,0 --duration 8 --push 3:-8,0 [--no-reactive]`: "
+            "`rstep walk --plant lipm --speed 0.1,0,0 --duration 8 --push 3.1:-20,0 "
+            "[--no-reactive]`: "
             "the whole engine (pattern and ZMP generators, controller and observer, Algorithm 1, "
             "swing leg, orientation controller, coordinate conversion, inverse kinematics) in "
-            "closed loop with the 3D-LIPM robot, whose ZMP saturates at its feet; a force of -8 N "
-            "on the body for 0.1 s at t = 3 s. A fall is the capture point outside the support "
+            "closed loop with the 3D-LIPM robot, whose ZMP saturates at its feet; a force of -20 N "
+            "on the body for 0.1 s at t = 3.1 s (the paper's 2 N s from the front). A fall is the "
+            "capture point outside the support "
             "polygon for 0.3 s (docs/engine.md).");
     std::vector<std::vector<std::string>> rows;
     for (bool reactive : {false, true}) {
       ex::WalkOptions options;
       options.duration = 8.0;
-      options.pushes = {sim::Push{sim::PushKind::kForce, 3.0, {-8.0, 0.0}, 0.1}};
+      options.pushes = {sim::Push{sim::PushKind::kForce, 3.1, {-20.0, 0.0}, 0.1}};
       options.reactive = reactive;
       auto result = ex::runLipmWalk(*robot, EngineParameters{}, options);
       if (!result) return fail(app, result.error(), kExitFailure);

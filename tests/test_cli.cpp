@@ -469,8 +469,9 @@ TEST(CliWalk, WritesLogSummaryAndPlots) {
   EXPECT_EQ(lines(log).size(), 601u);  // header + 600 frames
   EXPECT_TRUE(fs::exists(out / "top.gp"));
 
-  const Outcome n = rstep(
-      "walk --duration 6 --push 3:-8,0 --no-reactive --out " + quote(dir.path() / "n"), kNoGnuplot);
+  const Outcome n =
+      rstep("walk --duration 6 --push 3.1:-20,0 --no-reactive --out " + quote(dir.path() / "n"),
+            kNoGnuplot);
   ASSERT_EQ(n.exit_code, 0) << n.err;
   EXPECT_NE(readFile(dir.path() / "n" / "summary.json").find("\"fell\": true"), std::string::npos);
 

@@ -129,6 +129,8 @@ EngineParameters readEngine(MapReader root) {
     m.set("orientation_control", p.orientation_control);
     m.set("ik_veto", p.ik_veto);
     m.set("saturate_observed_zmp", p.saturate_observed_zmp);
+    const int windup = m.choice("anti_windup", {"none", "held_error", "freeze"});
+    if (windup >= 0) p.anti_windup = static_cast<AntiWindup>(windup);
     m.set("com_iterations", "passes", p.com_iterations);
     m.set("torso_pitch", "rad", p.torso_pitch);
     m.set("horizon_margin", "frames", p.horizon_margin);

@@ -151,6 +151,11 @@ std::optional<Error> validate(const EngineParameters& p) {
     return rangeError("arms.swing_gain", p.arms.swing_gain,
                       "must be finite and in [-50, 50] (rad/m)");
   }
+  if (p.anti_windup != AntiWindup::kNone && p.anti_windup != AntiWindup::kHeldError &&
+      p.anti_windup != AntiWindup::kFreeze) {
+    return Error{"engine.anti_windup", std::to_string(static_cast<int>(p.anti_windup)),
+                 "must be none, held_error or freeze"};
+  }
   if (p.com_iterations < 1 || p.com_iterations > 10) {
     return rangeError("engine.com_iterations", p.com_iterations, "must be in 1..10");
   }
@@ -578,6 +583,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   const std::int64_t k = frame;
   const double dt = p.preview.dt;
   signals.flags = kEngineOk;
+  signals.zmp_held = {};
 
   // 1. Footsteps, 2. the newest reference sample.
   plan.update(k, request);
@@ -682,6 +688,15 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     if (moved) {
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector3d xh = controller.axis(axis).observedState();
+        // v[k+1] = v[k] + xh[k+1](2) - p_ref[k+1] was added with the unsaturated ZMP.
+        const double added =
+            xh(2) - controller_frame.axes[static_cast<std::size_t>(axis)].reference_zmp;
+        if (p.anti_windup == AntiWindup::kHeldError) {
+          controller.axis(axis).adjustIntegratedError(held(axis) - xh(2));
+        } else if (p.anti_windup == AntiWindup::kFreeze && held(axis) != xh(2)) {
+          controller.axis(axis).adjustIntegratedError(-added);
+        }
+        signals.zmp_held[static_cast<std::size_t>(axis)] = held(axis) != xh(2);
         xh(2) = held(axis);
         controller.axis(axis).setObservedState(xh);
         controller_frame.axes[static_cast<std::size_t>(axis)].next(2) = held(axis);
@@ -689,6 +704,9 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
       signals.flags |= kEngineZmpSaturated;
     }
     for (int axis = 0; axis < 2; ++axis) hold(axis) = held(axis) - zmp_next(axis);
+  }
+  for (int axis = 0; axis < 2; ++axis) {
+    signals.integrated_error(axis) = controller.axis(axis).integratedError();
   }
   // This frame's corrections of the estimate: the observer's e and the ZMP hold.
   for (int axis = 0; axis < 2; ++axis) {

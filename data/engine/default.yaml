@@ -80,6 +80,7 @@ engine:
   orientation_control: true
   ik_veto: true
   saturate_observed_zmp: true
+  anti_windup: freeze     # none | held_error | freeze: the integral while the ZMP is held
   com_iterations: 1
   torso_pitch: 0.0        # rad
   horizon_margin: 10      # frames

@@ -65,6 +65,7 @@ TEST(EngineLoader, DefaultFileEqualsTheLibraryDefaults) {
   EXPECT_EQ(p.arms.elbow_roll, d.arms.elbow_roll);
   EXPECT_EQ(p.com_iterations, d.com_iterations);
   EXPECT_EQ(p.saturate_observed_zmp, d.saturate_observed_zmp);
+  EXPECT_EQ(p.anti_windup, d.anti_windup);
   EXPECT_EQ(p.modified_step_threshold, d.modified_step_threshold);
 }
 
@@ -77,6 +78,13 @@ TEST(EngineLoader, EmptyOrPartialFilesKeepTheDefaults) {
   EXPECT_EQ(partial->modifier.kmax, 3);
   EXPECT_FALSE(partial->modifier.enabled);
   EXPECT_EQ(partial->walking.step_duration, WalkingParameters{}.step_duration);
+  for (const auto& [text, mode] : {std::pair{"none", AntiWindup::kNone},
+                                   {"held_error", AntiWindup::kHeldError},
+                                   {"freeze", AntiWindup::kFreeze}}) {
+    auto windup = config::parseEngineParameters(std::string("engine:\n  anti_windup: ") + text);
+    ASSERT_TRUE(windup) << windup.error().message();
+    EXPECT_EQ(windup->anti_windup, mode) << text;
+  }
 }
 
 TEST(EngineLoader, RefusesByName) {
@@ -90,6 +98,8 @@ TEST(EngineLoader, RefusesByName) {
   EXPECT_EQ(messageOf("step_modifier:\n  enabled: yes please\n").rfind("step_modifier.enabled", 0),
             0u);
   EXPECT_EQ(messageOf("preview:\n  discretization: rk4\n").rfind("preview.discretization", 0), 0u);
+  EXPECT_EQ(messageOf("engine:\n  anti_windup: 2\n").rfind("engine.anti_windup", 0), 0u)
+      << messageOf("engine:\n  anti_windup: 2\n");
   EXPECT_EQ(messageOf("preview:\n  ql: [1, 2]\n").rfind("preview.ql", 0), 0u);
   // In range: rstep::validate's message.
   EXPECT_EQ(messageOf("preview:\n  zc: -1\n").rfind("preview.zc = -1", 0), 0u)

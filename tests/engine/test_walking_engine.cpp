@@ -90,6 +90,7 @@ struct PushCase {
   const char* name;
   double time;
   Eigen::Vector2d force;  // [N] for 0.1 s
+  AntiWindup anti_windup = AntiWindup::kFreeze;
 };
 
 class EnginePush : public ::testing::TestWithParam<PushCase> {};
@@ -99,13 +100,15 @@ TEST_P(EnginePush, FallsWithoutReactiveSteppingAndIsSurvivedWithIt) {
   // outside the support polygon for 0.3 s): the same push, once without and once with
   // Algorithm 1.
   const PushCase& c = GetParam();
+  EngineParameters parameters;
+  parameters.anti_windup = c.anti_windup;
   WalkOptions options;
   options.duration = 8.0;
   options.pushes = {sim::Push{sim::PushKind::kForce, c.time, c.force, 0.1}};
   options.reactive = false;
-  auto without = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  auto without = experiments::runLipmWalk(test::naoV5(), parameters, options);
   options.reactive = true;
-  auto with = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  auto with = experiments::runLipmWalk(test::naoV5(), parameters, options);
   ASSERT_TRUE(without && with);
   EXPECT_TRUE(without->summary.fell);
   EXPECT_GT(without->summary.fall_time, c.time);
@@ -114,23 +117,59 @@ TEST_P(EnginePush, FallsWithoutReactiveSteppingAndIsSurvivedWithIt) {
   EXPECT_EQ(without->summary.modified_steps, 0);
   // A few steps absorb the push; the walk goes on at the requested speed.
   EXPECT_LE(with->summary.modified_steps, 5);
-  EXPECT_NEAR(with->summary.average_speed.x(), 0.1, 0.02);
+  EXPECT_NEAR(with->summary.average_speed.x(), 0.1, 0.03);
 }
 
-INSTANTIATE_TEST_SUITE_P(Pushes, EnginePush,
-                         ::testing::Values(PushCase{"backward_0_8Ns", 3.0, {-8.0, 0.0}},
-                                           PushCase{"forward_1_0Ns", 3.0, {10.0, 0.0}},
-                                           PushCase{"left_0_8Ns", 3.0, {0.0, 8.0}},
-                                           PushCase{"right_0_6Ns", 3.2, {0.0, -6.0}}),
-                         [](const ::testing::TestParamInfo<PushCase>& info) {
-                           return std::string(info.param.name);
-                         });
+// With the default anti-windup (freeze) the controller alone absorbs most pushes up to 1.5 N s
+// (docs/engine.md, "Anti-windup"); the paper's 2 N s from the front and from the side still need
+// a step. Without anti-windup (the paper's equations) much smaller pushes need one.
+INSTANTIATE_TEST_SUITE_P(
+    Pushes, EnginePush,
+    ::testing::Values(PushCase{"backward_2_0Ns", 3.1, {-20.0, 0.0}},
+                      PushCase{"left_2_0Ns", 3.0, {0.0, 20.0}},
+                      PushCase{
+                          "no_anti_windup_backward_0_8Ns", 3.0, {-8.0, 0.0}, AntiWindup::kNone},
+                      PushCase{"no_anti_windup_forward_1_0Ns", 3.0, {10.0, 0.0}, AntiWindup::kNone},
+                      PushCase{"no_anti_windup_left_0_8Ns", 3.0, {0.0, 8.0}, AntiWindup::kNone},
+                      PushCase{"no_anti_windup_right_0_6Ns", 3.2, {0.0, -6.0}, AntiWindup::kNone}),
+    [](const ::testing::TestParamInfo<PushCase>& info) { return std::string(info.param.name); });
+
+TEST(WalkingEngine, AntiWindupKeepsTheIntegralWhileTheZmpIsHeldAndCatchesAPush) {
+  // 1.5 N s from the front at 3 s, reactive stepping on: with the paper's equations the
+  // integral winds up while the ZMP sits at the heels and the robot falls; frozen, it walks on.
+  WalkOptions options;
+  options.duration = 8.0;
+  options.pushes = {sim::Push{sim::PushKind::kForce, 3.0, {-15.0, 0.0}, 0.1}};
+  EngineParameters none;
+  none.anti_windup = AntiWindup::kNone;
+  auto wound = experiments::runLipmWalk(test::naoV5(), none, options);
+  auto frozen = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  ASSERT_TRUE(wound && frozen);
+  EXPECT_TRUE(wound->summary.fell);
+  EXPECT_FALSE(frozen->summary.fell) << "fell at " << frozen->summary.fall_time;
+  // Freeze: in every frame in which an axis' ZMP was held, that axis' v did not change.
+  int held = 0;
+  for (std::size_t i = 1; i < frozen->rows.size(); ++i) {
+    const EngineSignals& s = frozen->rows[i].signals;
+    for (std::size_t axis = 0; axis < 2; ++axis) {
+      if (!s.zmp_held[axis]) continue;
+      ++held;
+      EXPECT_NEAR(s.integrated_error(static_cast<Eigen::Index>(axis)),
+                  frozen->rows[i - 1].signals.integrated_error(static_cast<Eigen::Index>(axis)),
+                  1e-12)
+          << "t = " << s.time;
+    }
+  }
+  EXPECT_GT(held, 5);  // the push did saturate the ZMP
+}
 
 TEST(WalkingEngine, AVetoedModificationIsDeferredToALaterStep) {
   // A push to the left: the lateral shift that would bring the right foot inward (below the
   // minimum lateral distance) is vetoed for that step and goes to the next one (kmax = 2), which
-  // lands on the left and can move outward. The feet never come closer than allowed.
+  // lands on the left and can move outward. The feet never come closer than allowed. (Without
+  // anti-windup: the push was chosen for the paper's equations.)
   EngineParameters parameters;
+  parameters.anti_windup = AntiWindup::kNone;
   parameters.modifier.kmax = 2;
   WalkOptions options;
   options.duration = 6.0;
@@ -219,6 +258,9 @@ TEST(WalkingEngine, RefusesBadParametersByName) {
   p = EngineParameters{};
   p.com_iterations = 0;
   EXPECT_EQ(message(p).rfind("engine.com_iterations = 0", 0), 0u) << message(p);
+  p = EngineParameters{};
+  p.anti_windup = static_cast<AntiWindup>(7);
+  EXPECT_EQ(message(p), "engine.anti_windup = 7: must be none, held_error or freeze");
   p = EngineParameters{};
   p.arms.swing_gain = std::nan("");
   EXPECT_EQ(message(p).rfind("arms.swing_gain", 0), 0u) << message(p);

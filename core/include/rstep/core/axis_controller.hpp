@@ -55,6 +55,8 @@ class AxisController {
   /// Replaces the observed state xh of the next frame (keeps v, the buffer and the frame), e.g.
   /// to hold the observed ZMP inside the support polygon when the real one saturates there.
   void setObservedState(const Eigen::Vector3d& state) noexcept { xh_ = state; }
+  /// Adds delta to the integrated ZMP error v (anti-windup while the ZMP is held).
+  void adjustIntegratedError(double delta) noexcept { v_ += delta; }
 
   [[nodiscard]] bool previewReady() const noexcept;
   [[nodiscard]] std::int64_t frame() const noexcept { return frame_; }

@@ -65,6 +65,17 @@ struct ArmParameters {
   double swing_gain = 4.0;
 };
 
+/// Anti-windup of the preview controller's integral action (an rstep addition to the paper).
+/// While the ZMP is held at the edge of the support polygon the tracking error p - p_ref is the
+/// saturation's, not a model error: integrated, it winds v up and the controller keeps asking
+/// for the saturated ZMP after the need has passed (on the LIPM robot, a 1 N s push from the
+/// front then fells the robot with or without reactive stepping).
+enum class AntiWindup : std::uint8_t {
+  kNone,       ///< v integrates the controller's unsaturated ZMP (the paper's equations)
+  kHeldError,  ///< v integrates the held ZMP's error (what the feet realise)
+  kFreeze,     ///< v does not change in a frame in which the ZMP of that axis is held
+};
+
 /// Everything the engine needs beyond the robot description. docs/parameters.md lists each
 /// field with unit, default and range; validate() names the first refused one.
 struct EngineParameters {
@@ -91,6 +102,9 @@ struct EngineParameters {
   /// Hold the observer's ZMP inside the support polygon of the next frame (the real ZMP cannot
   /// leave it; without this the observer winds up when the controller asks for more).
   bool saturate_observed_zmp = true;
+  /// What the integral of the ZMP error (v, eq. 5) does in a frame in which the observer's ZMP
+  /// is held at the support polygon's edge (saturate_observed_zmp); docs/engine.md.
+  AntiWindup anti_windup = AntiWindup::kFreeze;
   /// Apply the orientation controller (section V-C). false: feet planned as if upright.
   bool orientation_control = true;
   /// Veto step modifications whose landing pose the inverse kinematics cannot reach (joint
@@ -154,7 +168,9 @@ struct EngineSignals {
   Eigen::Vector2d com_measured = Eigen::Vector2d::Zero();           ///< delay-compensated [m]
   Eigen::Vector3d com_target = Eigen::Vector3d::Zero();             ///< xh[k+1] c, and zc' [m]
   std::array<Eigen::Vector3d, 2> observer_error{};                  ///< e[k] per axis (x, y)
-  bool measurement_used = false;  ///< the observer was fed this frame (at least one channel)
+  Eigen::Vector2d integrated_error = Eigen::Vector2d::Zero();       ///< v[k+1] of eq. (5) [m]
+  std::array<bool, 2> zmp_held{};  ///< the ZMP of the axis was held at the polygon's edge
+  bool measurement_used = false;   ///< the observer was fed this frame (at least one channel)
 
   std::array<FootPose, kSideCount> foot{};  ///< commanded sole poses (planned, uncompensated)
   FootPose swing_target;                    ///< single support: the landing pose

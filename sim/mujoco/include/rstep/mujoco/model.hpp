@@ -53,8 +53,8 @@ struct PendulumOptions {
 /// Options of the generated model. docs/simulation.md has the table (unit, default, range).
 struct ModelOptions {
   double timestep = 0.001;           ///< physics step [s], [0.0002, 0.002]
-  double kp = 60.0;                  ///< servo stiffness [N m/rad], (0, 1000]
-  double damping = 1.0;              ///< joint damping [N m s/rad], [0, 100]
+  double kp = 150.0;                 ///< servo stiffness [N m/rad], (0, 1000]
+  double damping = 1.5;              ///< joint damping [N m s/rad], [0, 100]
   double armature = 0.003;           ///< reflected rotor inertia [kg m^2], [0, 1]
   double frictionloss = 0.0;         ///< joint dry friction [N m], [0, 10]
   double foot_friction = 1.0;        ///< sliding friction of soles, floor, beam, [0.05, 5]
