@@ -700,6 +700,8 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
         xh(2) = held(axis);
         controller.axis(axis).setObservedState(xh);
         controller_frame.axes[static_cast<std::size_t>(axis)].next(2) = held(axis);
+        controller_frame.axes[static_cast<std::size_t>(axis)].integrated_error =
+            controller.axis(axis).integratedError();
       }
       signals.flags |= kEngineZmpSaturated;
     }
