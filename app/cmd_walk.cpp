@@ -437,7 +437,8 @@ Command addWalkCommand(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--torque-scale", mf.torque_scale,
                   "mujoco: the leg motors' torque limit as a multiple of the description's "
-                  "max_torque (default 3, docs/simulation.md)");
+                  "max_torque (default " +
+                      formatValue(mujoco::ModelOptions{}.torque_scale) + ", docs/simulation.md)");
   app->add_option("--joint-noise", mf.noise.joint, "mujoco: encoder noise, std (rad)")
       ->capture_default_str();
   app->add_option("--body-angle-noise", mf.noise.body_angle, "mujoco: body angle noise, std (rad)")

@@ -689,14 +689,14 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector3d xh = controller.axis(axis).observedState();
         // v[k+1] = v[k] + xh[k+1](2) - p_ref[k+1] was added with the unsaturated ZMP.
-        const double added =
-            xh(2) - controller_frame.axes[static_cast<std::size_t>(axis)].reference_zmp;
+        const bool axis_held = held(axis) != xh(2);
         if (p.anti_windup == AntiWindup::kHeldError) {
           controller.axis(axis).adjustIntegratedError(held(axis) - xh(2));
-        } else if (p.anti_windup == AntiWindup::kFreeze && held(axis) != xh(2)) {
-          controller.axis(axis).adjustIntegratedError(-added);
+        } else if (p.anti_windup == AntiWindup::kFreeze && axis_held) {
+          controller.axis(axis).adjustIntegratedError(
+              controller_frame.axes[static_cast<std::size_t>(axis)].reference_zmp - xh(2));
         }
-        signals.zmp_held[static_cast<std::size_t>(axis)] = held(axis) != xh(2);
+        signals.zmp_held[static_cast<std::size_t>(axis)] = axis_held;
         xh(2) = held(axis);
         controller.axis(axis).setObservedState(xh);
         controller_frame.axes[static_cast<std::size_t>(axis)].next(2) = held(axis);
