@@ -16,6 +16,7 @@ add_library(rstep_core
   src/sensor_processing.cpp
   src/walking_parameters.cpp
   src/pattern_generator.cpp
+  src/polygon.cpp
   src/zmp_generator.cpp
   src/walking_engine.cpp
 )

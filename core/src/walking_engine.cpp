@@ -6,7 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <utility>
+
+#include "rstep/core/polygon.hpp"
 
 namespace rstep {
 namespace {
@@ -30,16 +33,12 @@ FootPose footOnGround(const Pose2& pose) noexcept {
   return foot;
 }
 
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
 /// The soles on the ground at a stance (both in double support and standing), their corners in
 /// the world frame, as a convex polygon (counter-clockwise). Returns the vertex count.
 int supportPolygon(const std::array<FootPose, kSideCount>& foot, Phase phase, Side support,
                    const FootOutline& o, std::array<Eigen::Vector2d, 9>& hull) noexcept {
   std::array<Eigen::Vector2d, 8> points{};
-  int n = 0;
+  std::size_t n = 0;
   for (Side side : {Side::kLeft, Side::kRight}) {
     if (phase == Phase::kSingleSupport && side != support) continue;
     const double s = sign(side);
@@ -49,68 +48,11 @@ int supportPolygon(const std::array<FootPose, kSideCount>& foot, Phase phase, Si
         Eigen::Vector2d{o.front, s * o.outer}, Eigen::Vector2d{o.front, -s * o.inner},
         Eigen::Vector2d{-o.back, -s * o.inner}, Eigen::Vector2d{-o.back, s * o.outer}};
     for (const Eigen::Vector2d& l : local) {
-      points[static_cast<std::size_t>(n++)] =
-          foot[index(side)].position_world.head<2>() +
-          Eigen::Vector2d{c * l.x() - sn * l.y(), sn * l.x() + c * l.y()};
+      points[n++] = foot[index(side)].position_world.head<2>() +
+                    Eigen::Vector2d{c * l.x() - sn * l.y(), sn * l.x() + c * l.y()};
     }
   }
-  // Insertion sort by (x, y): at most 8 points.
-  for (int i = 1; i < n; ++i) {
-    const Eigen::Vector2d p = points[static_cast<std::size_t>(i)];
-    int j = i - 1;
-    while (j >= 0 && (points[static_cast<std::size_t>(j)].x() > p.x() ||
-                      (points[static_cast<std::size_t>(j)].x() == p.x() &&
-                       points[static_cast<std::size_t>(j)].y() > p.y()))) {
-      points[static_cast<std::size_t>(j + 1)] = points[static_cast<std::size_t>(j)];
-      --j;
-    }
-    points[static_cast<std::size_t>(j + 1)] = p;
-  }
-  int k = 0;  // Andrew's monotone chain
-  for (int i = 0; i < n; ++i) {
-    while (k >= 2 &&
-           cross(hull[static_cast<std::size_t>(k - 1)] - hull[static_cast<std::size_t>(k - 2)],
-                 points[static_cast<std::size_t>(i)] - hull[static_cast<std::size_t>(k - 2)]) <= 0)
-      --k;
-    hull[static_cast<std::size_t>(k++)] = points[static_cast<std::size_t>(i)];
-  }
-  const int lower = k + 1;
-  for (int i = n - 2; i >= 0; --i) {
-    while (k >= lower &&
-           cross(hull[static_cast<std::size_t>(k - 1)] - hull[static_cast<std::size_t>(k - 2)],
-                 points[static_cast<std::size_t>(i)] - hull[static_cast<std::size_t>(k - 2)]) <= 0)
-      --k;
-    hull[static_cast<std::size_t>(k++)] = points[static_cast<std::size_t>(i)];
-  }
-  return k > 1 ? k - 1 : k;
-}
-
-/// The nearest point of a convex counter-clockwise polygon (the point itself if inside).
-Eigen::Vector2d projectInto(const std::array<Eigen::Vector2d, 9>& hull, int n,
-                            const Eigen::Vector2d& p, bool& moved) noexcept {
-  moved = false;
-  if (n < 3) return p;
-  bool inside = true;
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector2d& a = hull[static_cast<std::size_t>(i)];
-    const Eigen::Vector2d& b = hull[static_cast<std::size_t>((i + 1) % n)];
-    if (cross(b - a, p - a) < 0) inside = false;
-  }
-  if (inside) return p;
-  Eigen::Vector2d best = p;
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector2d& a = hull[static_cast<std::size_t>(i)];
-    const Eigen::Vector2d ab = hull[static_cast<std::size_t>((i + 1) % n)] - a;
-    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
-    const Eigen::Vector2d q = a + t * ab;
-    if ((p - q).squaredNorm() < best_distance) {
-      best_distance = (p - q).squaredNorm();
-      best = q;
-    }
-  }
-  moved = true;
-  return best;
+  return convexHull(std::span<const Eigen::Vector2d>(points.data(), n), hull);
 }
 
 Error rangeError(const std::string& name, double value, const std::string& allowed) {
@@ -683,9 +625,9 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     const int n = supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull);
     const Eigen::Vector2d zmp_next{controller_frame.axes[0].next(2),
                                    controller_frame.axes[1].next(2)};
-    bool moved = false;
-    const Eigen::Vector2d held = projectInto(hull, n, zmp_next, moved);
-    if (moved) {
+    const Eigen::Vector2d held = projectIntoPolygon(
+        std::span<const Eigen::Vector2d>(hull.data(), static_cast<std::size_t>(n)), zmp_next);
+    if (held != zmp_next) {
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector3d xh = controller.axis(axis).observedState();
         // v[k+1] = v[k] + xh[k+1](2) - p_ref[k+1] was added with the unsaturated ZMP.

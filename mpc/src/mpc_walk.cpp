@@ -132,7 +132,7 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
       corners[count++] = {r->x_min, r->y_max};
     }
     std::array<Eigen::Vector2d, 9> hull;  // convexHull needs one more than the input
-    const int vertices = sim::convexHull(corners, hull);
+    const int vertices = rstep::convexHull(corners, hull);
     plant.setSupportPolygon(std::span<const Eigen::Vector2d>(hull.data(), vertices));
     // Integrate the plan over the period (M1) and command its ZMP (M2).
     const Eigen::Vector2d jerk = mpc.jerkAt(t);
@@ -142,7 +142,7 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     const Eigen::Vector2d z1(sx(0) - h_over_g * sx(2), sy(0) - h_over_g * sy(2));
     result.summary.max_zmp_violation =
         std::max(result.summary.max_zmp_violation,
-                 sim::distanceOutside(std::span<const Eigen::Vector2d>(hull.data(), vertices), z0));
+                 rstep::distanceOutside(std::span<const Eigen::Vector2d>(hull.data(), vertices), z0));
     f.com_world = plant.com();
     f.com_velocity_world = plant.comVelocity();
     f.zmp_world = z0;

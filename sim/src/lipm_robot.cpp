@@ -31,27 +31,6 @@ Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) noexcept {
 
 }  // namespace
 
-Eigen::Vector2d projectIntoPolygon(std::span<const Eigen::Vector2d> polygon,
-                                   const Eigen::Vector2d& point) noexcept {
-  if (polygon.size() < 3 || distanceOutside(polygon, point) <= 0) return point;
-  Eigen::Vector2d best = point;
-  double best_distance = 1e300;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
-    const Eigen::Vector2d ab = b - a;
-    const double t =
-        ab.squaredNorm() > 0 ? std::clamp((point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    const Eigen::Vector2d q = a + t * ab;
-    const double d = (point - q).squaredNorm();
-    if (d < best_distance) {
-      best_distance = d;
-      best = q;
-    }
-  }
-  return best;
-}
-
 Eigen::Vector2d bodyAngleFor(const Eigen::Vector3d& pivot, const Eigen::Vector3d& target,
                              const Eigen::Vector2d& com_xy) noexcept {
   const Eigen::Vector3d r = target - pivot;

@@ -46,7 +46,7 @@ TEST(EnginePartsAllocations, NoneAfterCreate) {
 
   const long before = test::allocationCount();
   ASSERT_TRUE(plant.setSupportPolygon(polygon));
-  sink += sim::convexHull(polygon, hull);
+  sink += rstep::convexHull(polygon, hull);
   for (int k = 0; k < 3000; ++k) {
     const double t = 0.01 * (k % 25);
     FootPose from;
@@ -79,7 +79,7 @@ TEST(EnginePartsAllocations, NoneAfterCreate) {
     }
     if (plant.fell()) plant.reset({0, 0}, {0, 0}, {0, 0});
     sink += s.position_world.z() + measured.com_world.x() + plant.measurement().zmp_world.x() +
-            sim::distanceOutside(polygon, plant.capturePoint());
+            rstep::distanceOutside(polygon, plant.capturePoint());
   }
   const long after = test::allocationCount();
   EXPECT_EQ(after - before, 0);

@@ -37,6 +37,7 @@
 #include <span>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/polygon.hpp"
 
 namespace rstep::sim {
 
@@ -95,15 +96,7 @@ struct PlantMeasurement {
 
 enum class FallReason : std::uint8_t { kNone, kZmpOutside, kCapturePointOutside };
 
-/// The distance of a point outside a convex polygon (0 inside or on the boundary) [m].
-/// Vertices in order (either orientation), at least 3.
-double distanceOutside(std::span<const Eigen::Vector2d> convex_polygon,
-                       const Eigen::Vector2d& point) noexcept;
-
-/// The convex hull (counter-clockwise) of up to kMaxHullInput points into `hull`; returns the
-/// vertex count (0 if the input is too large or not finite). Allocation-free.
-inline constexpr int kMaxHullInput = 32;
-int convexHull(std::span<const Eigen::Vector2d> points, std::span<Eigen::Vector2d> hull) noexcept;
+// Support polygons: convexHull, distanceOutside, projectIntoPolygon (rstep/core/polygon.hpp).
 
 class LipmPlant {
  public:

@@ -85,9 +85,6 @@ class LipmRobot {
   SensorFrame sensors_;
 };
 
-/// The point of a convex polygon nearest to `point` (the point itself if inside).
-Eigen::Vector2d projectIntoPolygon(std::span<const Eigen::Vector2d> polygon,
-                                   const Eigen::Vector2d& point) noexcept;
 
 /// Body angles (roll, pitch) such that pivot + R(phi) (target - pivot) has the x and y of
 /// `com_xy`, R(phi) = Ry(pitch) Rx(roll) (closed form; the small-angle branch). Targets beyond
