@@ -140,9 +140,9 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     sx = integrateJerk(sx, jerk.x(), dt);
     sy = integrateJerk(sy, jerk.y(), dt);
     const Eigen::Vector2d z1(sx(0) - h_over_g * sx(2), sy(0) - h_over_g * sy(2));
-    result.summary.max_zmp_violation =
-        std::max(result.summary.max_zmp_violation,
-                 rstep::distanceOutside(std::span<const Eigen::Vector2d>(hull.data(), vertices), z0));
+    result.summary.max_zmp_violation = std::max(
+        result.summary.max_zmp_violation,
+        rstep::distanceOutside(std::span<const Eigen::Vector2d>(hull.data(), vertices), z0));
     f.com_world = plant.com();
     f.com_velocity_world = plant.comVelocity();
     f.zmp_world = z0;
