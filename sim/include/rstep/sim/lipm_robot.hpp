@@ -85,7 +85,6 @@ class LipmRobot {
   SensorFrame sensors_;
 };
 
-
 /// Body angles (roll, pitch) such that pivot + R(phi) (target - pivot) has the x and y of
 /// `com_xy`, R(phi) = Ry(pitch) Rx(roll) (closed form; the small-angle branch). Targets beyond
 /// the reach of the rotation are clamped to it.
