@@ -124,6 +124,11 @@ EngineParameters readEngine(MapReader root) {
     m.set("wrist_yaw", "rad", a.wrist_yaw);
     m.set("swing_gain", "rad/m", a.swing_gain);
   });
+  part(root, "fall", [&](MapReader& m) {
+    m.set("enabled", p.fall.enabled);
+    m.set("max_tilt", "rad", p.fall.max_tilt);
+    m.set("max_com_distance", "m", p.fall.max_com_distance);
+  });
   part(root, "engine", [&](MapReader& m) {
     m.set("observer_feedback", p.observer_feedback);
     m.set("orientation_control", p.orientation_control);

@@ -109,6 +109,14 @@ std::optional<Error> validate(const EngineParameters& p) {
     return rangeError("engine.modified_step_threshold", p.modified_step_threshold,
                       "must be finite and >= 0 (m)");
   }
+  if (!std::isfinite(p.fall.max_tilt) || p.fall.max_tilt <= 0 ||
+      p.fall.max_tilt > 0.5 * std::numbers::pi) {
+    return rangeError("fall.max_tilt", p.fall.max_tilt, "must be in (0, pi/2] (rad)");
+  }
+  if (!std::isfinite(p.fall.max_com_distance) || p.fall.max_com_distance <= 0) {
+    return rangeError("fall.max_com_distance", p.fall.max_com_distance,
+                      "must be finite and > 0 (m)");
+  }
   if (p.horizon_margin < 1 || p.horizon_margin > 1000) {
     return rangeError("engine.horizon_margin", p.horizon_margin, "must be in 1..1000 (frames)");
   }
@@ -145,6 +153,7 @@ struct WalkingEngine::Impl {
   // corrections_next - 1) and A0^-i, i = 1..d (see step 3).
   std::array<std::array<Eigen::Vector3d, SensorParameters::kMaxDelay>, 2> corrections{};
   int corrections_next = 0;
+  FallCause fallen = FallCause::kNone;  // latched by the fall guard until reset()
   std::array<Eigen::Matrix3d, SensorParameters::kMaxDelay + 1> a0_inverse_powers{};
   struct StepSum {
     std::int64_t id = -1;
@@ -269,6 +278,7 @@ void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
   frame = 0;
   for (auto& axis : corrections) axis.fill(Eigen::Vector3d::Zero());
   corrections_next = 0;
+  fallen = FallCause::kNone;
   {
     const Eigen::Matrix3d a0_inverse = controller.gains().model.a0.inverse();
     a0_inverse_powers[0].setIdentity();
@@ -524,6 +534,17 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   const EngineParameters& p = parameters;
   const std::int64_t k = frame;
   const double dt = p.preview.dt;
+  if (fallen != FallCause::kNone) {
+    // The fall guard tripped: the last command stands, nothing else runs (bounded, no state
+    // that could diverge). The other signals are those of the frame it tripped.
+    signals.frame = k;
+    signals.time = static_cast<double>(k) * dt;
+    signals.flags = kEngineFallen;
+    signals.modification_count = 0;
+    command.flags = kEngineFallen;
+    frame = k + 1;
+    return;
+  }
   signals.flags = kEngineOk;
   signals.zmp_held = {};
 
@@ -703,14 +724,33 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     const double dr = (foot[1].position_world.head<2>() - z).squaredNorm();
     ik_support = dl <= dr ? Side::kLeft : Side::kRight;
   }
+  // The fall guard: a tilt beyond any walking posture, or an estimate that has left the feet.
+  if (p.fall.enabled) {
+    const Eigen::Vector2d com_observed{cf.axes[0].observed(0), cf.axes[1].observed(0)};
+    std::array<Eigen::Vector2d, 9> hull{};
+    const int n = supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull);
+    const double outside = distanceOutside(
+        std::span<const Eigen::Vector2d>(hull.data(), static_cast<std::size_t>(n)), com_observed);
+    if (measured.body_angle.allFinite() && measured.body_angle.norm() > p.fall.max_tilt) {
+      fallen = FallCause::kTilt;
+    } else if (!com_observed.allFinite() || !(outside <= p.fall.max_com_distance)) {
+      fallen = FallCause::kComOutside;
+    }
+    if (fallen != FallCause::kNone) {
+      signals.fall = fallen;
+      signals.fall_time = static_cast<double>(k) * dt;
+      signals.flags |= kEngineFallen;
+    }
+  }
   JointAngles angles = command.angles;
   Eigen::Vector3d torso = Eigen::Vector3d::Zero();
   const Eigen::Vector3d com_before = com_in_torso;
   const bool inputs_finite = finite(com_target) && sole_world[0].matrix().allFinite() &&
                              sole_world[1].matrix().allFinite();
   LegsIkResult legs;
-  if (inputs_finite) legs = convert(sole_world, com_target, yaw, ik_support, angles, torso);
-  bool ok = inputs_finite && finite(torso) && finite(com_in_torso);
+  const bool run_ik = inputs_finite && fallen == FallCause::kNone;
+  if (run_ik) legs = convert(sole_world, com_target, yaw, ik_support, angles, torso);
+  bool ok = run_ik && finite(torso) && finite(com_in_torso);
   for (double a : angles) ok = ok && std::isfinite(a);
   if (ok) {
     angles[index(Joint::kHeadYaw)] = 0;
@@ -725,7 +765,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     }
   } else {
     com_in_torso = com_before;  // keep the last command and its CoM
-    signals.flags |= kEngineNonFinite;
+    if (fallen == FallCause::kNone) signals.flags |= kEngineNonFinite;
   }
   command.flags = signals.flags;
 

@@ -75,6 +75,10 @@ arms:
   elbow_roll: -0.5        # rad
   wrist_yaw: 0.0          # rad
   swing_gain: 4.0         # rad/m
+fall:                   # the fall guard: stop and hold the last command until reset()
+  enabled: true
+  max_tilt: 0.8         # rad, measured body tilt (norm of roll, pitch)
+  max_com_distance: 0.2 # m, observed CoM outside the support polygon
 engine:
   observer_feedback: true
   orientation_control: true

@@ -66,6 +66,9 @@ TEST(EngineLoader, DefaultFileEqualsTheLibraryDefaults) {
   EXPECT_EQ(p.com_iterations, d.com_iterations);
   EXPECT_EQ(p.saturate_observed_zmp, d.saturate_observed_zmp);
   EXPECT_EQ(p.anti_windup, d.anti_windup);
+  EXPECT_EQ(p.fall.enabled, d.fall.enabled);
+  EXPECT_EQ(p.fall.max_tilt, d.fall.max_tilt);
+  EXPECT_EQ(p.fall.max_com_distance, d.fall.max_com_distance);
   EXPECT_EQ(p.modified_step_threshold, d.modified_step_threshold);
 }
 
@@ -85,6 +88,11 @@ TEST(EngineLoader, EmptyOrPartialFilesKeepTheDefaults) {
     ASSERT_TRUE(windup) << windup.error().message();
     EXPECT_EQ(windup->anti_windup, mode) << text;
   }
+  auto fall = config::parseEngineParameters("fall:\n  enabled: false\n  max_tilt: 0.6\n");
+  ASSERT_TRUE(fall) << fall.error().message();
+  EXPECT_FALSE(fall->fall.enabled);
+  EXPECT_EQ(fall->fall.max_tilt, 0.6);
+  EXPECT_EQ(fall->fall.max_com_distance, FallParameters{}.max_com_distance);
 }
 
 TEST(EngineLoader, RefusesByName) {
@@ -101,6 +109,8 @@ TEST(EngineLoader, RefusesByName) {
   EXPECT_EQ(messageOf("engine:\n  anti_windup: 2\n").rfind("engine.anti_windup", 0), 0u)
       << messageOf("engine:\n  anti_windup: 2\n");
   EXPECT_EQ(messageOf("preview:\n  ql: [1, 2]\n").rfind("preview.ql", 0), 0u);
+  EXPECT_EQ(messageOf("fall:\n  max_tilt: 3\n").rfind("fall.max_tilt = 3", 0), 0u)
+      << messageOf("fall:\n  max_tilt: 3\n");
   // In range: rstep::validate's message.
   EXPECT_EQ(messageOf("preview:\n  zc: -1\n").rfind("preview.zc = -1", 0), 0u)
       << messageOf("preview:\n  zc: -1\n");

@@ -74,6 +74,7 @@ TEST_P(EngineSpeed, AverageSpeedEqualsRequestFeetNeverCrossZmpInsidePolygon) {
     // The reference ZMP inside the support polygon of its frame (the plant's ZMP saturation
     // never engaged: plant ZMP == command).
     EXPECT_LT(row.zmp_outside, 1e-9) << "t = " << s.time;
+    ASSERT_EQ(s.flags & kEngineFallen, 0u) << "t = " << s.time;
     for (double q : row.joints) ASSERT_TRUE(std::isfinite(q));
   }
 }
@@ -262,6 +263,12 @@ TEST(WalkingEngine, RefusesBadParametersByName) {
   p.anti_windup = static_cast<AntiWindup>(7);
   EXPECT_EQ(message(p), "engine.anti_windup = 7: must be none, held_error or freeze");
   p = EngineParameters{};
+  p.fall.max_tilt = 2.0;
+  EXPECT_EQ(message(p), "fall.max_tilt = 2: must be in (0, pi/2] (rad)");
+  p = EngineParameters{};
+  p.fall.max_com_distance = 0.0;
+  EXPECT_EQ(message(p), "fall.max_com_distance = 0: must be finite and > 0 (m)");
+  p = EngineParameters{};
   p.arms.swing_gain = std::nan("");
   EXPECT_EQ(message(p).rfind("arms.swing_gain", 0), 0u) << message(p);
   RobotDescription robot = test::naoV5();
@@ -284,10 +291,9 @@ struct ClosedLoop {
   WalkingEngine engine;
   sim::LipmRobot robot;
 
-  static ClosedLoop make() {
+  static ClosedLoop make(EngineParameters parameters = {}) {
     // No sensor delay on either side (with a 3-frame delay the loop is not yet stable on
     // this plant: see the notes of the walking-engine issue).
-    EngineParameters parameters;
     parameters.sensors.delay_frames = 0;
     auto engine = WalkingEngine::create(test::naoV5(), parameters);
     EXPECT_TRUE(engine);
@@ -352,6 +358,70 @@ TEST(WalkingEngine, BadSensorsNeverReachTheJoints) {
     ASSERT_TRUE(engine->signals().com_target.allFinite());
   }
   EXPECT_NE(engine->signals().sensor_flags, 0u);
+}
+
+TEST(WalkingEngine, FallGuardStopsOnATiltAndHoldsTheCommandUntilReset) {
+  ClosedLoop loop = ClosedLoop::make();
+  WalkingEngine& engine = loop.engine;
+  const WalkRequest request{0.1, 0.0, 0.0, true};
+  for (int k = 0; k < 200; ++k) loop.step(request, loop.robot.sensors());
+  ASSERT_EQ(engine.signals().flags & kEngineFallen, 0u);
+  ASSERT_EQ(engine.signals().fall, FallCause::kNone);
+  EXPECT_EQ(engine.signals().fall_time, -1.0);
+  // The IMU reads 0.9 rad of pitch (beyond fall.max_tilt = 0.8): the guard trips at once.
+  SensorFrame s = loop.robot.sensors();
+  s.body_angle = {0.0, 0.9};
+  const JointCommand first = loop.step(request, s);
+  EXPECT_NE(first.flags & kEngineFallen, 0u);
+  EXPECT_EQ(engine.signals().fall, FallCause::kTilt);
+  EXPECT_NEAR(engine.signals().fall_time, 2.0, 1e-9);
+  // Latched: whatever the sensors say afterwards, the command of the frame before stands.
+  for (int k = 0; k < 100; ++k) {
+    const JointCommand& held = loop.step(request, loop.robot.sensors());
+    ASSERT_NE(held.flags & kEngineFallen, 0u) << k;
+    ASSERT_EQ(held.angles, first.angles) << k;
+    ASSERT_EQ(engine.signals().fall, FallCause::kTilt);
+  }
+  engine.reset();
+  loop.robot.reset(engine);
+  const JointCommand& after = loop.step(request, loop.robot.sensors());
+  EXPECT_EQ(after.flags & kEngineFallen, 0u);
+  EXPECT_EQ(engine.signals().fall, FallCause::kNone);
+
+  // Switched off, the same reading only tilts the swing foot's target.
+  EngineParameters off;
+  off.fall.enabled = false;
+  ClosedLoop unguarded = ClosedLoop::make(off);
+  for (int k = 0; k < 200; ++k) unguarded.step(request, unguarded.robot.sensors());
+  SensorFrame tilted = unguarded.robot.sensors();
+  tilted.body_angle = {0.0, 0.9};
+  EXPECT_EQ(unguarded.step(request, tilted).flags & kEngineFallen, 0u);
+}
+
+TEST(WalkingEngine, FallGuardTripsWhenThePushedLipmRobotFallsAndNotBefore) {
+  // 4 N s from the front at 3 s: beyond what any step absorbs. The guard trips when the
+  // observed CoM is 0.2 m outside the feet: within 0.3 s of the plant's fall (its capture point
+  // outside the feet for 0.3 s), never during the walk before; from then on the joints stand
+  // still.
+  WalkOptions options;
+  options.duration = 6.0;
+  options.pushes = {sim::Push{sim::PushKind::kForce, 3.0, {-40.0, 0.0}, 0.1}};
+  auto r = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  ASSERT_TRUE(r);
+  ASSERT_TRUE(r->summary.fell);
+  const experiments::WalkRow* tripped = nullptr;
+  for (const experiments::WalkRow& row : r->rows) {
+    if (tripped == nullptr && (row.signals.flags & kEngineFallen) != 0) tripped = &row;
+    if (tripped != nullptr) {
+      ASSERT_NE(row.signals.flags & kEngineFallen, 0u) << row.signals.time;
+      ASSERT_EQ(row.joints, tripped->joints) << row.signals.time;
+    }
+  }
+  ASSERT_NE(tripped, nullptr);
+  EXPECT_EQ(tripped->signals.fall, FallCause::kComOutside);
+  // Measured: the guard at 3.38 s, the plant's fall at 3.37 s.
+  EXPECT_GT(tripped->signals.fall_time, r->summary.fall_time - 0.3);
+  EXPECT_LT(tripped->signals.fall_time, r->summary.fall_time + 0.5);
 }
 
 TEST(WalkingEngine, OccasionalBadSensorsAreBridgedByTheFallbacks) {

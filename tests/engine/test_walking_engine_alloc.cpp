@@ -1,6 +1,6 @@
 // WalkingEngine::step() allocates nothing: walking, turning, stopping, pushed (modifications,
-// swing replans) and with bad sensors, on the LIPM robot (whose per-frame path allocates
-// nothing either).
+// swing replans), with bad sensors and once the fall guard has tripped, on the LIPM robot (whose
+// per-frame path allocates nothing either).
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -41,10 +41,18 @@ void expectNoAllocation(EngineParameters parameters) {
     robot->advance(*engine);
     modified += engine->signals().modification_count;
   }
+  // The fall guard trips (a tilt of 1 rad) and holds: its path allocates nothing either.
+  for (int k = 0; k < 20; ++k) {
+    SensorFrame sensors = robot->sensors();
+    sensors.body_angle = {0.0, 1.0};
+    engine->step(WalkRequest{0.1, 0.0, 0.0, true}, sensors);
+  }
+  const bool tripped = (engine->signals().flags & kEngineFallen) != 0;
   engine->reset();
   const long after = test::allocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_GT(modified, 0);  // the pushes made Algorithm 1 act
+  EXPECT_TRUE(tripped);
 }
 
 TEST(WalkingEngineAllocation, StepAllocatesNothing) { expectNoAllocation(EngineParameters{}); }

@@ -10,8 +10,9 @@
 //   orientation: gamma1, gamma2
 //   sensors: delay_frames, pivot (support_foot | under_com), control_period, max_* and min_*
 //   arms: shoulder_pitch, shoulder_roll, elbow_yaw, elbow_roll, wrist_yaw, swing_gain
+//   fall: enabled, max_tilt, max_com_distance (the fall guard)
 //   engine: observer_feedback, orientation_control, ik_veto, saturate_observed_zmp,
-//           com_iterations, torso_pitch, horizon_margin, modified_step_threshold
+//           anti_windup, com_iterations, torso_pitch, horizon_margin, modified_step_threshold
 // Every key is optional: an absent key keeps the library default. An unknown key is refused
 // (a typo must not silently keep a default). The values are then checked by
 // rstep::validate(EngineParameters).

@@ -76,6 +76,27 @@ enum class AntiWindup : std::uint8_t {
   kFreeze,     ///< v does not change in a frame in which the ZMP of that axis is held
 };
 
+/// Why the fall guard stopped the engine (EngineSignals::fall).
+enum class FallCause : std::uint8_t {
+  kNone,
+  kTilt,        ///< the measured body tilt exceeded fall.max_tilt
+  kComOutside,  ///< the observed CoM was farther than fall.max_com_distance outside the feet
+};
+
+/// The fall guard (an rstep addition, docs/engine.md): once the robot is seen falling the
+/// engine stops walking and holds its last command until reset(), instead of stepping on
+/// estimates that no longer describe a robot on its feet (a LIPM state far outside the feet
+/// diverges exponentially).
+struct FallParameters {
+  bool enabled = true;
+  /// Largest measured tilt, the norm of the body angles (roll, pitch) the engine uses (the
+  /// torso's or the support sole's, sensors.tilt_source) [rad], in (0, pi/2].
+  double max_tilt = 0.8;
+  /// Largest distance of the observed CoM outside the support polygon of the commanded feet
+  /// [m], > 0.
+  double max_com_distance = 0.2;
+};
+
 /// Everything the engine needs beyond the robot description. docs/parameters.md lists each
 /// field with unit, default and range; validate() names the first refused one.
 struct EngineParameters {
@@ -105,6 +126,7 @@ struct EngineParameters {
   /// What the integral of the ZMP error (v, eq. 5) does in a frame in which the observer's ZMP
   /// is held at the support polygon's edge (saturate_observed_zmp); docs/engine.md.
   AntiWindup anti_windup = AntiWindup::kFreeze;
+  FallParameters fall;  ///< the fall guard
   /// Apply the orientation controller (section V-C). false: feet planned as if upright.
   bool orientation_control = true;
   /// Veto step modifications whose landing pose the inverse kinematics cannot reach (joint
@@ -138,6 +160,9 @@ enum EngineFlag : std::uint32_t {
   kEngineModificationRefused = 1u << 5,  ///< the plan refused a decided modification
   kEngineSwingReplanned = 1u << 6,       ///< the swing foot's landing point moved this frame
   kEngineZmpSaturated = 1u << 7,  ///< the observed ZMP was held at the support polygon's edge
+  /// The fall guard tripped (this frame or earlier, EngineSignals::fall): the last command is
+  /// held, the request ignored, until reset().
+  kEngineFallen = 1u << 8,
 };
 
 /// One applied modification, as the plan carried it out.
@@ -184,9 +209,11 @@ struct EngineSignals {
   int modification_count = 0;
   std::int64_t modified_steps = 0;  ///< steps moved by >= modified_step_threshold since reset()
   std::array<std::uint8_t, kSideCount> clamped_joints{};  ///< LegIkResult::clamped per side
-  unsigned controller_status = kFrameOk;                  ///< FrameStatus bits
-  std::uint32_t sensor_flags = kSensorsOk;                ///< SensorFlag bits
-  std::uint32_t flags = kEngineOk;                        ///< EngineFlag bits
+  FallCause fall = FallCause::kNone;        ///< why the fall guard stopped the engine, if it did
+  double fall_time = -1;                    ///< time of the frame it tripped [s]; -1: not fallen
+  unsigned controller_status = kFrameOk;    ///< FrameStatus bits
+  std::uint32_t sensor_flags = kSensorsOk;  ///< SensorFlag bits
+  std::uint32_t flags = kEngineOk;          ///< EngineFlag bits
 };
 
 /// The command of one frame: every joint, in rstep's joint order (Joint, kJointNames).
