@@ -640,7 +640,6 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   // stops at the edge (the feet would tip). The observer's ZMP is held there too, so that its
   // model does not wind up on a ZMP that no measurement can confirm (an rstep addition to the
   // paper; saturate_observed_zmp).
-  Eigen::Vector2d hold = Eigen::Vector2d::Zero();
   if (p.saturate_observed_zmp) {
     std::array<Eigen::Vector2d, 9> hull{};
     const int n = supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull);
@@ -668,17 +667,21 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
       }
       signals.flags |= kEngineZmpSaturated;
     }
-    for (int axis = 0; axis < 2; ++axis) hold(axis) = held(axis) - zmp_next(axis);
   }
   for (int axis = 0; axis < 2; ++axis) {
     signals.integrated_error(axis) = controller.axis(axis).integratedError();
   }
-  // This frame's corrections of the estimate: the observer's e and the ZMP hold.
+  // This frame's correction of the estimate, for the delay compensation: the observer's e only.
+  // The ZMP hold is not a correction but the input the feet could realise (the real ZMP stops
+  // at the edge too, so the delayed measurement already shows it). Counted as a correction it
+  // was carried back to frame k-d against the unsaturated input: with the ZMP asked 0.27 m
+  // behind the heel in a frame, the "corrected" estimate of the frame before had its ZMP
+  // 0.27 m in front of the measured one, a bogus innovation every held frame. On the LIPM robot
+  // with 1 or 3 frames of sensor delay every one of 44 pushes of 1 to 3.5 N s then fell
+  // (docs/engine.md, "Sensor delay").
   for (int axis = 0; axis < 2; ++axis) {
-    Eigen::Vector3d correction = controller_frame.axes[static_cast<std::size_t>(axis)].error;
-    correction(2) += hold(axis);
     corrections[static_cast<std::size_t>(axis)][static_cast<std::size_t>(corrections_next)] =
-        correction;
+        controller_frame.axes[static_cast<std::size_t>(axis)].error;
   }
   corrections_next = (corrections_next + 1) % SensorParameters::kMaxDelay;
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <ostream>
 #include <vector>
 
 #include "kinematics_test_support.hpp"
@@ -41,6 +42,7 @@ struct SpeedCase {
   const char* name;
   Eigen::Vector3d speed;
 };
+void PrintTo(const SpeedCase& c, std::ostream* os) { *os << c.name; }
 
 class EngineSpeed : public ::testing::TestWithParam<SpeedCase> {};
 
@@ -92,7 +94,10 @@ struct PushCase {
   double time;
   Eigen::Vector2d force;  // [N] for 0.1 s
   AntiWindup anti_windup = AntiWindup::kFreeze;
+  int delay = 0;  // sensor delay of the plant, compensated by the engine [frames]
 };
+// gtest prints a parameter's name, not its bytes (padding included).
+void PrintTo(const PushCase& c, std::ostream* os) { *os << c.name; }
 
 class EnginePush : public ::testing::TestWithParam<PushCase> {};
 
@@ -106,6 +111,7 @@ TEST_P(EnginePush, FallsWithoutReactiveSteppingAndIsSurvivedWithIt) {
   WalkOptions options;
   options.duration = 8.0;
   options.pushes = {sim::Push{sim::PushKind::kForce, c.time, c.force, 0.1}};
+  options.delay_frames = c.delay;
   options.reactive = false;
   auto without = experiments::runLipmWalk(test::naoV5(), parameters, options);
   options.reactive = true;
@@ -132,7 +138,11 @@ INSTANTIATE_TEST_SUITE_P(
                           "no_anti_windup_backward_0_8Ns", 3.0, {-8.0, 0.0}, AntiWindup::kNone},
                       PushCase{"no_anti_windup_forward_1_0Ns", 3.0, {10.0, 0.0}, AntiWindup::kNone},
                       PushCase{"no_anti_windup_left_0_8Ns", 3.0, {0.0, 8.0}, AntiWindup::kNone},
-                      PushCase{"no_anti_windup_right_0_6Ns", 3.2, {0.0, -6.0}, AntiWindup::kNone}),
+                      PushCase{"no_anti_windup_right_0_6Ns", 3.2, {0.0, -6.0}, AntiWindup::kNone},
+                      // With a sensor delay (before the ZMP hold was left out of the delay
+                      // compensation, docs/engine.md "Sensor delay", both fell either way).
+                      PushCase{"delay_1_backward_2_0Ns", 3.1, {-20.0, 0.0}, AntiWindup::kFreeze, 1},
+                      PushCase{"delay_3_right_2_0Ns", 3.2, {0.0, -20.0}, AntiWindup::kFreeze, 3}),
     [](const ::testing::TestParamInfo<PushCase>& info) { return std::string(info.param.name); });
 
 TEST(WalkingEngine, AntiWindupKeepsTheIntegralWhileTheZmpIsHeldAndCatchesAPush) {
