@@ -90,6 +90,7 @@ void timeFrames(benchmark::State& state, const rstep::EngineParameters& paramete
   ns.reserve(1 << 20);
   std::size_t i = 0;
   std::int64_t modifications = 0;
+  std::int64_t fallen = 0;  // frames the fall guard held (0: every frame did the full work)
   for (auto _ : state) {
     if (i == r->requests.size()) {
       state.PauseTiming();
@@ -101,6 +102,7 @@ void timeFrames(benchmark::State& state, const rstep::EngineParameters& paramete
     benchmark::DoNotOptimize(engine->step(r->requests[i], r->sensors[i]));
     const auto t1 = Clock::now();
     modifications += engine->signals().modification_count;
+    if ((engine->signals().flags & rstep::kEngineFallen) != 0) ++fallen;
     if (ns.size() < ns.capacity()) {
       ns.push_back(static_cast<double>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()));
@@ -111,6 +113,7 @@ void timeFrames(benchmark::State& state, const rstep::EngineParameters& paramete
   state.counters["frame_p99_us"] = percentile(ns, 0.99) * 1e-3;
   state.counters["frame_max_us"] = *std::max_element(ns.begin(), ns.end()) * 1e-3;
   state.counters["modifications"] = static_cast<double>(modifications);
+  state.counters["fallen_frames"] = static_cast<double>(fallen);
 }
 
 void BM_EngineFrame(benchmark::State& state) {
