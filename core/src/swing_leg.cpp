@@ -66,6 +66,8 @@ bool finite(const FootPose& pose) noexcept {
 
 }  // namespace
 
+double meanYaw(double a, double b) noexcept { return a + 0.5 * wrapAngle(b - a); }
+
 double wrapAngle(double angle) noexcept {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   double a = std::remainder(angle, kTwoPi);  // [-pi, pi]

@@ -24,7 +24,6 @@ Eigen::Matrix3d yawRotation(double yaw) noexcept {
 }
 
 /// Circular mean of two headings (the torso's heading between the feet).
-double meanYaw(double a, double b) noexcept { return a + 0.5 * wrapAngle(b - a); }
 
 FootPose footOnGround(const Pose2& pose) noexcept {
   FootPose foot;

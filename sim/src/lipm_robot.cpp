@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "rstep/core/orientation_controller.hpp"
+#include "rstep/core/swing_leg.hpp"
 
 namespace rstep::sim {
 namespace {
@@ -210,9 +211,7 @@ void LipmRobot::synthesize(const JointAngles& joints) noexcept {
   }
   // The tilt about the world's axes, then as an IMU on the torso reports it: about the torso's
   // axes, the torso turned by the heading between the commanded feet.
-  const double heading =
-      c.foot[0].yaw_world +
-      0.5 * std::remainder(c.foot[1].yaw_world - c.foot[0].yaw_world, 2.0 * std::numbers::pi);
+  const double heading = meanYaw(c.foot[0].yaw_world, c.foot[1].yaw_world);
   const Eigen::Vector2d phi =
       tiltInHeading(bodyAngleFor(pivot, c.com_target, m.com_world), heading);
   const double dt = plant_.parameters().dt;

@@ -87,7 +87,7 @@ INSTANTIATE_TEST_SUITE_P(
                       SpeedCase{"backward", {-0.06, 0.0, 0.0}}, SpeedCase{"left", {0.0, 0.05, 0.0}},
                       SpeedCase{"right", {0.0, -0.05, 0.0}}, SpeedCase{"turning", {0.0, 0.0, 0.3}},
                       SpeedCase{"in_place", {0.0, 0.0, 0.0}}),
-    [](const ::testing::TestParamInfo<SpeedCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<SpeedCase>& c) { return std::string(c.param.name); });
 
 struct PushCase {
   const char* name;
@@ -143,7 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
                       // compensation, docs/engine.md "Sensor delay", both fell either way).
                       PushCase{"delay_1_backward_2_0Ns", 3.1, {-20.0, 0.0}, AntiWindup::kFreeze, 1},
                       PushCase{"delay_3_right_2_0Ns", 3.2, {0.0, -20.0}, AntiWindup::kFreeze, 3}),
-    [](const ::testing::TestParamInfo<PushCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<PushCase>& c) { return std::string(c.param.name); });
 
 TEST(WalkingEngine, AntiWindupKeepsTheIntegralWhileTheZmpIsHeldAndCatchesAPush) {
   // 1.5 N s from the front at 3 s, reactive stepping on: with the paper's equations the

@@ -147,4 +147,8 @@ class SwingTrajectory {
 /// An angle wrapped to (-pi, pi].
 double wrapAngle(double angle) noexcept;
 
+/// The yaw halfway between a and b, the shorter way round: a + wrapAngle(b - a) / 2 [rad] (the
+/// heading between two feet, for the torso and for the IMU's axes).
+double meanYaw(double a, double b) noexcept;
+
 }  // namespace rstep
