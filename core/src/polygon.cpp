@@ -24,6 +24,22 @@ Eigen::Vector2d nearestOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d
 
 }  // namespace
 
+std::array<Eigen::Vector2d, 4> soleCorners(const FootOutline& o, Side side,
+                                           const Eigen::Vector2d& position, double yaw) noexcept {
+  const double s = sign(side);
+  const double c = std::cos(yaw);
+  const double sn = std::sin(yaw);
+  const std::array<Eigen::Vector2d, 4> local{
+      Eigen::Vector2d{o.front, s * o.outer}, Eigen::Vector2d{o.front, -s * o.inner},
+      Eigen::Vector2d{-o.back, -s * o.inner}, Eigen::Vector2d{-o.back, s * o.outer}};
+  std::array<Eigen::Vector2d, 4> world;
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    world[i] = position + Eigen::Vector2d{c * local[i].x() - sn * local[i].y(),
+                                          sn * local[i].x() + c * local[i].y()};
+  }
+  return world;
+}
+
 int convexHull(std::span<const Eigen::Vector2d> points, std::span<Eigen::Vector2d> hull) noexcept {
   const std::size_t n = points.size();
   if (n > static_cast<std::size_t>(kMaxHullInput) || hull.size() < n + 1 || n == 0) return 0;

@@ -40,15 +40,10 @@ int supportPolygon(const std::array<FootPose, kSideCount>& foot, Phase phase, Si
   std::size_t n = 0;
   for (Side side : {Side::kLeft, Side::kRight}) {
     if (phase == Phase::kSingleSupport && side != support) continue;
-    const double s = sign(side);
-    const double c = std::cos(foot[index(side)].yaw_world);
-    const double sn = std::sin(foot[index(side)].yaw_world);
-    const std::array<Eigen::Vector2d, 4> local{
-        Eigen::Vector2d{o.front, s * o.outer}, Eigen::Vector2d{o.front, -s * o.inner},
-        Eigen::Vector2d{-o.back, -s * o.inner}, Eigen::Vector2d{-o.back, s * o.outer}};
-    for (const Eigen::Vector2d& l : local) {
-      points[n++] = foot[index(side)].position_world.head<2>() +
-                    Eigen::Vector2d{c * l.x() - sn * l.y(), sn * l.x() + c * l.y()};
+    const FootPose& f = foot[index(side)];
+    for (const Eigen::Vector2d& corner :
+         soleCorners(o, side, f.position_world.head<2>(), f.yaw_world)) {
+      points[n++] = corner;
     }
   }
   return convexHull(std::span<const Eigen::Vector2d>(points.data(), n), hull);
@@ -638,14 +633,15 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   // The ZMP cannot leave the support polygon: where the controller asks for more, the real ZMP
   // stops at the edge (the feet would tip). The observer's ZMP is held there too, so that its
   // model does not wind up on a ZMP that no measurement can confirm (an rstep addition to the
-  // paper; saturate_observed_zmp).
+  // paper; saturate_observed_zmp). The same polygon serves the fall guard (below).
+  std::array<Eigen::Vector2d, 9> hull{};
+  const std::span<const Eigen::Vector2d> polygon(
+      hull.data(), static_cast<std::size_t>(
+                       supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull)));
   if (p.saturate_observed_zmp) {
-    std::array<Eigen::Vector2d, 9> hull{};
-    const int n = supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull);
     const Eigen::Vector2d zmp_next{controller_frame.axes[0].next(2),
                                    controller_frame.axes[1].next(2)};
-    const Eigen::Vector2d held = projectIntoPolygon(
-        std::span<const Eigen::Vector2d>(hull.data(), static_cast<std::size_t>(n)), zmp_next);
+    const Eigen::Vector2d held = projectIntoPolygon(polygon, zmp_next);
     if (held != zmp_next) {
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector3d xh = controller.axis(axis).observedState();
@@ -729,10 +725,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   // The fall guard: a tilt beyond any walking posture, or an estimate that has left the feet.
   if (p.fall.enabled) {
     const Eigen::Vector2d com_observed{cf.axes[0].observed(0), cf.axes[1].observed(0)};
-    std::array<Eigen::Vector2d, 9> hull{};
-    const int n = supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull);
-    const double outside = distanceOutside(
-        std::span<const Eigen::Vector2d>(hull.data(), static_cast<std::size_t>(n)), com_observed);
+    const double outside = distanceOutside(polygon, com_observed);
     if (measured.body_angle.allFinite() && measured.body_angle.norm() > p.fall.max_tilt) {
       fallen = FallCause::kTilt;
     } else if (!com_observed.allFinite() || !(outside <= p.fall.max_com_distance)) {

@@ -157,15 +157,10 @@ void LipmRobot::advance(const WalkingEngine& engine) noexcept {
   for (const Commanded* c : {&before, &after}) {
     for (Side side : {Side::kLeft, Side::kRight}) {
       if (!c->loaded[index(side)]) continue;
-      const FootOutline& o = feet_.outline;
-      const double sg = sign(side);
-      const std::array<Eigen::Vector2d, 4> local{
-          Eigen::Vector2d{o.front, sg * o.outer}, Eigen::Vector2d{o.front, -sg * o.inner},
-          Eigen::Vector2d{-o.back, -sg * o.inner}, Eigen::Vector2d{-o.back, sg * o.outer}};
       const FootPose& f = c->foot[index(side)];
-      for (const Eigen::Vector2d& l : local) {
-        corners[static_cast<std::size_t>(n++)] =
-            f.position_world.head<2>() + rotate(f.yaw_world, l);
+      for (const Eigen::Vector2d& corner :
+           soleCorners(feet_.outline, side, f.position_world.head<2>(), f.yaw_world)) {
+        corners[static_cast<std::size_t>(n++)] = corner;
       }
     }
   }

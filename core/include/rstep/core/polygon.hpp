@@ -4,9 +4,18 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <span>
 
+#include "rstep/core/robot_description.hpp"
+#include "rstep/core/side.hpp"
+
 namespace rstep {
+
+/// The four corners of a sole in the ground plane: `outline` (about the sole origin; inner and
+/// outer mirrored for `side`) placed at `position` with `yaw` [m, rad].
+std::array<Eigen::Vector2d, 4> soleCorners(const FootOutline& outline, Side side,
+                                           const Eigen::Vector2d& position, double yaw) noexcept;
 
 /// The largest input of convexHull.
 inline constexpr int kMaxHullInput = 32;
