@@ -118,6 +118,59 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
   }
 }
 
+#ifdef RSTEP_HAVE_MUJOCO
+struct PushDemo {
+  std::string title;
+  std::string subdir;
+  std::string text;
+  ex::TrialExperimentOptions options;
+};
+
+// One push pair of the demo: runs it, writes its outputs into dir/subdir and its section (table
+// of the two trials, Fig. 9-like plots) into the report. 0, or the exit code of a failure.
+int reportPushDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot,
+                   const EngineParameters& parameters, const PushDemo& demo, const fs::path& dir,
+                   const std::optional<fs::path>& gnuplot) {
+  auto result = ex::runTrialExperiment(robot, parameters, demo.options);
+  if (!result) return fail(app, result.error(), kExitFailure);
+  auto outputs = ex::writeTrialOutputs(*result, dir / demo.subdir, gnuplot);
+  if (!outputs) return fail(app, outputs.error(), kExitFailure);
+  md.heading(3, demo.title)
+      .paragraph(demo.text + " Data: [" + demo.subdir + "/trials.csv](" + demo.subdir +
+                 "/trials.csv), [" + demo.subdir + "/results.md](" + demo.subdir + "/results.md).");
+  std::vector<std::vector<std::string>> rows;
+  for (const ex::TrialResult& t : result->trials) {
+    const ex::WalkSummary& w = t.summary.walk;
+    rows.push_back(
+        {result->configurations[static_cast<std::size_t>(t.configuration)].name,
+         number(t.hit_time, 4), number(t.impulse, 4),
+         w.fell ? "yes, at " + number(w.fall_time, 4) + " s (" + w.fall_reason + ")" : "no",
+         std::to_string(w.steps), std::to_string(w.modified_steps)});
+  }
+  md.table(
+      {"configuration", "push at [s]", "impulse applied [N s]", "fell", "steps", "modified steps"},
+      rows);
+  if (result->trials.size() > result->configurations.size()) {
+    std::vector<std::vector<std::string>> outcomes;
+    for (const ex::ConfigurationOutcome& o : result->outcomes) {
+      outcomes.push_back({o.configuration.name, std::to_string(o.trials), std::to_string(o.falls),
+                          "[" + number(100.0 * o.fall_rate_ci95[0], 3) + " %, " +
+                              number(100.0 * o.fall_rate_ci95[1], 3) + " %]"});
+    }
+    md.table({"configuration", "trials", "falls", "fall rate, 95 % Wilson interval"}, outcomes)
+        .paragraph("Fisher's exact test, reactive against no_reactive (two-sided): p = " +
+                   number(result->fisher_p, 3) + ".");
+  }
+  if (outputs->plots_rendered) {
+    for (const ex::TrialConfiguration& c : result->configurations) {
+      md.image(c.name + ": measured and observed CoM x (like Fig. 9)",
+               demo.subdir + "/fig9_" + c.name + ".png");
+    }
+  }
+  return 0;
+}
+#endif
+
 // Runs every stage, writing into `dir`; returns the exit code.
 int runDemo(const CLI::App& app, const fs::path& dir) {
   const std::optional<fs::path> reference = findPublishedReference();
@@ -260,50 +313,55 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 #endif
 
 #ifdef RSTEP_HAVE_MUJOCO
-  // Experiment C on the MuJoCo Nao: one push trial with and one without reactive stepping.
+  // Experiment C on the MuJoCo Nao: one push trial with and one without reactive stepping, the
+  // paper's push from the front and the push from behind that this model recovers from.
   stage(count - 1, count,
-        "walking engine on the MuJoCo Nao: a 2 N s push from the front, with and without "
-        "reactive stepping");
+        "walking engine on the MuJoCo Nao: pushes from the front and from behind, with and "
+        "without reactive stepping");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);
-    ex::TrialExperimentOptions options;
-    options.experiment = ex::TrialExperiment::kPush;
-    options.trials = 1;  // per configuration: trial 0 reactive, trial 1 not
-    options.jobs = 2;
     auto parameters = loadEngineParametersOr("", defaultMujocoEngineFile());
     if (!parameters) return fail(app, parameters.error(), kExitUsage);
-    options.parameters_source = "`data/engine/mujoco.yaml`";
-    auto result = ex::runTrialExperiment(*robot, *parameters, options);
-    if (!result) return fail(app, result.error(), kExitFailure);
-    auto outputs = ex::writeTrialOutputs(*result, dir / "mujoco-push", gnuplot);
-    if (!outputs) return fail(app, outputs.error(), kExitFailure);
-    md.heading(2, "Walking engine on the MuJoCo Nao: a push with and without reactive stepping")
+    ex::TrialExperimentOptions front;
+    front.experiment = ex::TrialExperiment::kPush;
+    front.trials = 1;  // per configuration: trial 0 reactive, trial 1 not
+    front.jobs = 2;
+    front.parameters_source = "`data/engine/mujoco.yaml`";
+    ex::TrialExperimentOptions behind = front;
+    behind.push_force = 25.0;
+    behind.push_azimuth_deg = 0.0;
+    behind.push_time = 6.71;
+    behind.window = 0.03;
+    behind.trials = 10;
+    const PushDemo demos[] = {
+        {"The paper's push: 2 N s from the front", "mujoco-push",
+         "`rstep experiment push --trials 1`: a force of 20 N for 0.1 s (2 N s) on the torso "
+         "from the front, starting in [6.5, 7.0) s (drawn per trial). On this model the robot "
+         "tips over its heels and falls with and without reactive stepping (docs/engine.md, "
+         "\"Why reactive stepping does not help from the front\").",
+         front},
+        {"A push from behind: 2.5 N s late in single support", "mujoco-push-behind",
+         "`rstep experiment push --trials 10 --jobs 2 --push-force 25 --azimuth 0 --time 6.71 "
+         "--window "
+         "0.03`: 25 N for 0.1 s from behind (the robot is pushed forwards), starting 0.11 to "
+         "0.14 s into a single support. The feet absorb the push; without reactive stepping the "
+         "robot falls backwards a second or two later, when the controller's answer carries "
+         "the CoM behind the reference; with it Algorithm 1 moves landings by 1 to 4.4 cm "
+         "(forwards right after the push, or back a second later) and the robot walks on (the "
+         "mechanism, and the map of falls by "
+         "direction and phase: docs/experiments.md, \"Push direction and phase\").",
+         behind},
+    };
+    md.heading(2, "Walking engine on the MuJoCo Nao: pushes with and without reactive stepping")
         .paragraph(
-            "`rstep experiment push --trials 1` (the paper's experiment C, docs/experiments.md): "
-            "the walking engine with the simulated Nao's parameter set (data/engine/mujoco.yaml, "
-            "docs/engine.md) in closed loop with the "
-            "simulated Nao in MuJoCo 2.2.2, walking at 0.1 m/s; a force of 20 N for 0.1 s "
-            "(2 N s) on the torso from the front, starting in [6.5, 7.0) s (drawn per trial). "
-            "A fall is a torso tilt over 45 deg or a body other than a sole on the ground. Data: "
-            "[mujoco-push/trials.csv](mujoco-push/trials.csv), "
-            "[mujoco-push/results.md](mujoco-push/results.md).");
-    std::vector<std::vector<std::string>> rows;
-    for (const ex::TrialResult& t : result->trials) {
-      const ex::WalkSummary& w = t.summary.walk;
-      rows.push_back(
-          {result->configurations[static_cast<std::size_t>(t.configuration)].name,
-           number(t.hit_time, 4), number(t.impulse, 4),
-           w.fell ? "yes, at " + number(w.fall_time, 4) + " s (" + w.fall_reason + ")" : "no",
-           std::to_string(w.steps), std::to_string(w.modified_steps)});
-    }
-    md.table({"configuration", "push at [s]", "impulse applied [N s]", "fell", "steps",
-              "modified steps"},
-             rows);
-    if (outputs->plots_rendered) {
-      for (const ex::TrialConfiguration& c : result->configurations) {
-        md.image(c.name + ": measured and observed CoM x (like Fig. 9)",
-                 "mujoco-push/fig9_" + c.name + ".png");
+            "The paper's experiment C (docs/experiments.md): the walking engine with the "
+            "simulated Nao's parameter set (data/engine/mujoco.yaml, docs/engine.md) in closed "
+            "loop with the simulated Nao in MuJoCo 2.2.2, walking at 0.1 m/s. A fall is a torso "
+            "tilt over 45 deg or a body other than a sole on the ground.");
+    for (const PushDemo& demo : demos) {
+      if (const int code = reportPushDemo(app, md, *robot, *parameters, demo, dir, gnuplot)) {
+        return code;
       }
     }
   }

@@ -1,5 +1,6 @@
-// Shared helpers of the MuJoCo tests: the standing pose and a simulation built from options
-// (the Nao V5 description and kinematics come from the kinematics tests' support).
+// Shared helpers of the MuJoCo tests: the standing pose, a simulation built from options and the
+// engine's MuJoCo parameter set (the Nao V5 description and kinematics come from the kinematics
+// tests' support).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,6 +9,8 @@
 #include <string>
 
 #include "../kinematics/kinematics_test_support.hpp"
+#include "rstep/config/engine_loader.hpp"
+#include "rstep/core/walking_engine.hpp"
 #include "rstep/mujoco/simulation.hpp"
 #include "rstep/mujoco/stance.hpp"
 
@@ -35,6 +38,18 @@ inline mujoco::NaoSimulation standingSimulation(const mujoco::SimulationOptions&
   }
   sim->reset(standingPose());
   return std::move(*sim);
+}
+
+/// The engine's parameters for the simulated Nao (data/engine/mujoco.yaml; the test target
+/// defines RSTEP_SOURCE_DIR).
+inline EngineParameters mujocoEngineParameters() {
+  auto loaded =
+      config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) + "/data/engine/mujoco.yaml");
+  if (!loaded) {
+    ADD_FAILURE() << loaded.error().message();
+    return {};
+  }
+  return *loaded;
 }
 
 }  // namespace rstep::test

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "mujoco_test_support.hpp"
-#include "rstep/config/engine_loader.hpp"
 #include "rstep/core/walking_engine.hpp"
 
 namespace rstep::test {
@@ -63,22 +62,11 @@ TEST(MujocoEngine, StandsTenSecondsWithTheEngineInTheLoopWithoutObserverFeedback
   EXPECT_LT(run.com_drift, 0.01);
 }
 
-/// The engine's parameters for the simulated Nao (data/engine/mujoco.yaml).
-EngineParameters mujocoParameters() {
-  auto loaded =
-      config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) + "/data/engine/mujoco.yaml");
-  if (!loaded) {
-    ADD_FAILURE() << loaded.error().message();
-    return {};
-  }
-  return *loaded;
-}
-
 // With the library defaults (the LIPM-tuned fast observer fed by the torso's tilt) the standing
 // robot falls within a second (docs/engine.md, "On the simulated Nao"); the MuJoCo parameter
 // set keeps the loop stable.
 TEST(MujocoEngine, StandsTenSecondsWithTheEngineInTheLoop) {
-  const StandRun run = standWithEngine(mujocoParameters(), 10.0);
+  const StandRun run = standWithEngine(mujocoEngineParameters(), 10.0);
   EXPECT_FALSE(run.fallen) << "fell at " << run.fall_time << " s";
   EXPECT_LT(run.max_tilt, 0.05);
   EXPECT_LT(run.com_drift, 0.01);
@@ -102,7 +90,7 @@ struct WalkRun {
 };
 
 WalkRun walkWithEngine(const Eigen::Vector3d& speed, double seconds) {
-  const EngineParameters parameters = mujocoParameters();
+  const EngineParameters parameters = mujocoEngineParameters();
   WalkRun run;
   auto engine = WalkingEngine::create(naoV5(), parameters);
   if (!engine) {

@@ -7,6 +7,7 @@ endif()
 rstep_test(test_mujoco_experiments
   test_mujoco_walk.cpp
   test_mujoco_experiment.cpp
+  test_mujoco_push_recovery.cpp
 )
 target_link_libraries(test_mujoco_experiments PRIVATE rstep::mujoco_experiments rstep::config)
 target_compile_definitions(test_mujoco_experiments PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

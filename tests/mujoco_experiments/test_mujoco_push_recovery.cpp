@@ -1,0 +1,69 @@
+// Push recovery on the MuJoCo Nao with the engine's MuJoCo parameters (data/engine/mujoco.yaml):
+// the issue's "a push that fails without reactive stepping is survived with it", and what this
+// model does instead of the paper's experiment C. docs/experiments.md ("Push direction and
+// phase") has the statistics behind the chosen pushes: from behind, late in single support,
+// 2.5 N s fell the robot in 19 of 29 trials without reactive stepping and in 3 of 34 with it
+// (4 seeds x 30 trials each way, binned by the phase of the push); from the front it fell either
+// way.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../mujoco/mujoco_test_support.hpp"
+#include "rstep/experiments/mujoco_walk.hpp"
+
+namespace rstep::test {
+namespace {
+
+namespace ex = rstep::experiments;
+
+/// `rstep walk --plant mujoco --duration 10 --push T:FX,FY [--no-reactive]`: walking at 0.1 m/s
+/// from 0.5 s, a 0.1 s force pulse on the torso at `time`.
+ex::WalkSummary pushed(double time, double fx, double fy, bool reactive) {
+  ex::MujocoWalkOptions o;
+  o.duration = 10.0;
+  o.pushes = {{time, {fx, fy, 0.0}, 0.1}};
+  o.reactive = reactive;
+  o.log = false;
+  auto result = ex::runMujocoWalk(naoV5(), mujocoEngineParameters(), o);
+  if (!result) {
+    ADD_FAILURE() << result.error().message();
+    return {};
+  }
+  return result->summary.walk;
+}
+
+// The short version of experiment C that this model supports: 2.5 N s from behind (the robot is
+// pushed forwards) 0.11 to 0.14 s into single support. The feet absorb the push; the
+// controller's answer then carries the CoM behind the reference ZMP while the observer believes
+// it moves forwards, and without reactive stepping the robot falls backwards 1.2 to 1.8 s after
+// the push. With it, Algorithm 1 moves landings by 1 to 4.4 cm (forwards right after the push,
+// or back a second later) and the robot walks on to the end (docs/experiments.md, "Push
+// direction and phase").
+TEST(PushRecovery, APushFromBehindLateInSingleSupportIsSurvivedOnlyWithReactiveStepping) {
+  for (const double time : {6.71, 6.725, 6.74}) {
+    const ex::WalkSummary with = pushed(time, 25.0, 0.0, true);
+    const ex::WalkSummary without = pushed(time, 25.0, 0.0, false);
+    EXPECT_FALSE(with.fell) << "push at " << time << " s: fell at " << with.fall_time << " s";
+    EXPECT_GT(with.modified_steps, 0) << time;
+    EXPECT_TRUE(without.fell) << "push at " << time << " s";
+    EXPECT_GT(without.fall_time, time) << time;
+    EXPECT_LT(without.fall_time, time + 2.0) << time;
+    EXPECT_EQ(without.modified_steps, 0) << time;
+  }
+}
+
+// Pins the finding that the paper's own case does not reproduce here (docs/engine.md, "Why
+// reactive stepping does not help from the front"): 2 N s from the front at 6.5 s tips the
+// robot over its heels, and it falls with and without reactive stepping. If this starts to
+// fail, the engine got better at it: update the docs and turn this into the test above.
+TEST(PushRecovery, ThePapersPushFromTheFrontFellsTheRobotEitherWay) {
+  for (const bool reactive : {true, false}) {
+    const ex::WalkSummary s = pushed(6.5, -20.0, 0.0, reactive);
+    EXPECT_TRUE(s.fell) << "reactive " << reactive;
+    EXPECT_LT(s.fall_time, 8.0) << "reactive " << reactive;
+  }
+}
+
+}  // namespace
+}  // namespace rstep::test
