@@ -126,8 +126,9 @@ struct PushDemo {
   ex::TrialExperimentOptions options;
 };
 
-// One push pair of the demo: runs it, writes its outputs into dir/subdir and its section (table
-// of the two trials, Fig. 9-like plots) into the report. 0, or the exit code of a failure.
+// One push comparison of the demo: runs it, writes its outputs into dir/subdir and its section
+// (the trials, with more than one a configuration also the falls with their Wilson intervals
+// and Fisher's p, the Fig. 9-like plots) into the report. 0, or the exit code of a failure.
 int reportPushDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot,
                    const EngineParameters& parameters, const PushDemo& demo, const fs::path& dir,
                    const std::optional<fs::path>& gnuplot) {
@@ -313,8 +314,8 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 #endif
 
 #ifdef RSTEP_HAVE_MUJOCO
-  // Experiment C on the MuJoCo Nao: one push trial with and one without reactive stepping, the
-  // paper's push from the front and the push from behind that this model recovers from.
+  // Experiment C on the MuJoCo Nao with and without reactive stepping: the paper's push from the
+  // front (one trial each way) and the push from behind that this model recovers from (ten).
   stage(count - 1, count,
         "walking engine on the MuJoCo Nao: pushes from the front and from behind, with and "
         "without reactive stepping");
@@ -337,20 +338,21 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     const PushDemo demos[] = {
         {"The paper's push: 2 N s from the front", "mujoco-push",
          "`rstep experiment push --trials 1`: a force of 20 N for 0.1 s (2 N s) on the torso "
-         "from the front, starting in [6.5, 7.0) s (drawn per trial). On this model the robot "
-         "tips over its heels and falls with and without reactive stepping (docs/engine.md, "
-         "\"Why reactive stepping does not help from the front\").",
+         "from the front, starting in [6.5, 7.0) s (drawn per trial). In 30 trials each way "
+         "this push fell the robot every time, with and without reactive stepping: it tips "
+         "over its heels (docs/experiments.md, \"Results\"; docs/engine.md, \"Why reactive "
+         "stepping does not help from the front\").",
          front},
         {"A push from behind: 2.5 N s late in single support", "mujoco-push-behind",
-         "`rstep experiment push --trials 10 --jobs 2 --push-force 25 --azimuth 0 --time 6.71 "
-         "--window "
-         "0.03`: 25 N for 0.1 s from behind (the robot is pushed forwards), starting 0.11 to "
-         "0.14 s into a single support. The feet absorb the push; without reactive stepping the "
-         "robot falls backwards a second or two later, when the controller's answer carries "
-         "the CoM behind the reference; with it Algorithm 1 moves landings by 1 to 4.4 cm "
-         "(forwards right after the push, or back a second later) and the robot walks on (the "
-         "mechanism, and the map of falls by "
-         "direction and phase: docs/experiments.md, \"Push direction and phase\").",
+         "`rstep experiment push --trials 10 --jobs 2 --push-force 25 --azimuth 0 --time "
+         "6.71 --window 0.03`: 25 N for 0.1 s from behind (the robot is pushed forwards), "
+         "starting 0.11 to 0.14 s into a single support. In 30 trials each way in this window "
+         "it fell the robot 2 times with and 29 times without reactive stepping. The feet "
+         "absorb the push; without reactive stepping the robot falls backwards a second or "
+         "two later, when the controller's answer carries the CoM behind the reference; with "
+         "it Algorithm 1 moves landings by 1 to 4.4 cm (forwards right after the push, or back "
+         "a second later) and the robot walks on (the map of falls by direction and phase: "
+         "docs/experiments.md, \"Push direction and phase\").",
          behind},
     };
     md.heading(2, "Walking engine on the MuJoCo Nao: pushes with and without reactive stepping")
