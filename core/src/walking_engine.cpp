@@ -23,8 +23,6 @@ Eigen::Matrix3d yawRotation(double yaw) noexcept {
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
-/// Circular mean of two headings (the torso's heading between the feet).
-
 FootPose footOnGround(const Pose2& pose) noexcept {
   FootPose foot;
   foot.position_world = {pose.x, pose.y, 0.0};

@@ -4,7 +4,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <utility>
 
 #include "rstep/core/orientation_controller.hpp"
@@ -13,14 +12,12 @@
 namespace rstep::sim {
 namespace {
 
-double wrap(double a) noexcept { return std::remainder(a, 2.0 * std::numbers::pi); }
-
 /// The angle a with rho cos(a - beta) = value nearest to 0 (value clamped to [-rho, rho]).
 double nearestAngle(double rho, double beta, double value) noexcept {
   if (!(rho > 0)) return 0;
   const double c = std::acos(std::clamp(value / rho, -1.0, 1.0));
-  const double a1 = wrap(beta + c);
-  const double a2 = wrap(beta - c);
+  const double a1 = wrapAngle(beta + c);
+  const double a2 = wrapAngle(beta - c);
   return std::abs(a1) <= std::abs(a2) ? a1 : a2;
 }
 
