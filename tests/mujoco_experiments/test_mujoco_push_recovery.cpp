@@ -17,20 +17,35 @@ namespace {
 
 namespace ex = rstep::experiments;
 
+struct PushedWalk {
+  ex::WalkSummary summary;
+  /// Footstep modifications applied from the push on (Algorithm 1's amounts, per frame and
+  /// axis); the reactive runs also move steps of the start-up, before any push.
+  int moved_after_push = 0;
+};
+
 /// `rstep walk --plant mujoco --duration 10 --push T:FX,FY [--no-reactive]`: walking at 0.1 m/s
 /// from 0.5 s, a 0.1 s force pulse on the torso at `time`.
-ex::WalkSummary pushed(double time, double fx, double fy, bool reactive) {
+PushedWalk pushed(double time, double fx, double fy, bool reactive) {
   ex::MujocoWalkOptions o;
   o.duration = 10.0;
   o.pushes = {{time, {fx, fy, 0.0}, 0.1}};
   o.reactive = reactive;
-  o.log = false;
   auto result = ex::runMujocoWalk(naoV5(), mujocoEngineParameters(), o);
   if (!result) {
     ADD_FAILURE() << result.error().message();
     return {};
   }
-  return result->summary.walk;
+  PushedWalk walk{result->summary.walk, 0};
+  for (const ex::WalkRow& row : result->rows) {
+    if (row.signals.time < time) continue;
+    for (int m = 0; m < row.signals.modification_count; ++m) {
+      if (row.signals.modifications[static_cast<std::size_t>(m)].applied != 0.0) {
+        ++walk.moved_after_push;
+      }
+    }
+  }
+  return walk;
 }
 
 // The short version of experiment C that this model supports: 2.5 N s from behind (the robot is
@@ -42,14 +57,16 @@ ex::WalkSummary pushed(double time, double fx, double fy, bool reactive) {
 // direction and phase").
 TEST(PushRecovery, APushFromBehindLateInSingleSupportIsSurvivedOnlyWithReactiveStepping) {
   for (const double time : {6.71, 6.725, 6.74}) {
-    const ex::WalkSummary with = pushed(time, 25.0, 0.0, true);
-    const ex::WalkSummary without = pushed(time, 25.0, 0.0, false);
-    EXPECT_FALSE(with.fell) << "push at " << time << " s: fell at " << with.fall_time << " s";
-    EXPECT_GT(with.modified_steps, 0) << time;
-    EXPECT_TRUE(without.fell) << "push at " << time << " s";
-    EXPECT_GT(without.fall_time, time) << time;
-    EXPECT_LT(without.fall_time, time + 2.0) << time;
-    EXPECT_EQ(without.modified_steps, 0) << time;
+    const PushedWalk with = pushed(time, 25.0, 0.0, true);
+    const PushedWalk without = pushed(time, 25.0, 0.0, false);
+    EXPECT_FALSE(with.summary.fell)
+        << "push at " << time << " s: fell at " << with.summary.fall_time << " s";
+    EXPECT_GT(with.summary.modified_steps, 0) << time;
+    EXPECT_GT(with.moved_after_push, 0) << time;  // the push, not the start-up, moved a step
+    EXPECT_TRUE(without.summary.fell) << "push at " << time << " s";
+    EXPECT_GT(without.summary.fall_time, time) << time;
+    EXPECT_LT(without.summary.fall_time, time + 2.0) << time;
+    EXPECT_EQ(without.summary.modified_steps, 0) << time;
   }
 }
 
@@ -59,7 +76,7 @@ TEST(PushRecovery, APushFromBehindLateInSingleSupportIsSurvivedOnlyWithReactiveS
 // fail, the engine got better at it: update the docs and turn this into the test above.
 TEST(PushRecovery, ThePapersPushFromTheFrontFellsTheRobotEitherWay) {
   for (const bool reactive : {true, false}) {
-    const ex::WalkSummary s = pushed(6.5, -20.0, 0.0, reactive);
+    const ex::WalkSummary s = pushed(6.5, -20.0, 0.0, reactive).summary;
     EXPECT_TRUE(s.fell) << "reactive " << reactive;
     EXPECT_LT(s.fall_time, 8.0) << "reactive " << reactive;
   }
