@@ -26,6 +26,7 @@ if [ ! -x "$rstep" ]; then
   exit 2
 fi
 jobs=$(nproc)
+[ "$jobs" -gt 64 ] && jobs=64  # --jobs is at most 64
 csvs=()
 for seed in $seeds; do
   dir="$out/azimuth${azimuth}_force${force}_seed${seed}"
