@@ -16,6 +16,8 @@ option(RSTEP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 # Declared here, before app/ reads them: the program compiles its MPC commands only with the MPC.
 option(RSTEP_BUILD_MPC "Build rstep_mpc (MPC baseline, active-set QP solver)" ON)
 option(RSTEP_BUILD_MUJOCO "Build rstep_mujoco (the Nao in MuJoCo)" ON)
+# Experiment campaigns split over MPI ranks under mpirun (OpenMPI: libopenmpi-dev, openmpi-bin).
+option(RSTEP_WITH_MPI "Build the experiments with MPI (mpirun -np K rstep experiment ...)" ON)
 
 if(RSTEP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -1,18 +1,17 @@
 # The rstep command-line program.
-add_executable(rstep main.cpp cmd_gains.cpp cmd_lipm_example.cpp cmd_demo.cpp cmd_walk.cpp)
+add_executable(rstep main.cpp cmd_gains.cpp cmd_lipm_example.cpp cmd_demo.cpp cmd_walk.cpp
+                     cmd_experiment.cpp cmd_envelope.cpp)
 target_link_libraries(rstep PRIVATE rstep::experiments rstep::config CLI11::CLI11)
 target_compile_options(rstep PRIVATE ${RSTEP_WARNINGS})
 # RSTEP_SOURCE_DIR: `rstep demo` looks for ../shared beside the source tree as well as beside
 # the current directory.
 target_compile_definitions(rstep PRIVATE RSTEP_VERSION="${PROJECT_VERSION}"
                                          RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set(_rstep_has_experiment OFF)
 # `rstep experiment timing` needs the MPC baseline (mpc/, added after app/: same condition).
 if(RSTEP_BUILD_MPC AND EXISTS ${PROJECT_SOURCE_DIR}/mpc/CMakeLists.txt)
   target_sources(rstep PRIVATE cmd_timing.cpp)
   target_link_libraries(rstep PRIVATE rstep::mpc_walk)
   target_compile_definitions(rstep PRIVATE RSTEP_HAVE_MPC=1)
-  set(_rstep_has_experiment ON)
 endif()
 # `rstep walk --plant mujoco` and `rstep experiment push|pendulum|beam` need the MuJoCo
 # experiments (experiments/ defines the target before app/ is added).
@@ -20,9 +19,5 @@ if(TARGET rstep_mujoco_experiments)
   target_sources(rstep PRIVATE cmd_experiment_trials.cpp)
   target_link_libraries(rstep PRIVATE rstep::mujoco_experiments)
   target_compile_definitions(rstep PRIVATE RSTEP_HAVE_MUJOCO=1)
-  set(_rstep_has_experiment ON)
 endif()
-if(_rstep_has_experiment)
-  target_sources(rstep PRIVATE cmd_experiment.cpp)
-  target_compile_definitions(rstep PRIVATE RSTEP_HAVE_EXPERIMENT=1)
-endif()
+

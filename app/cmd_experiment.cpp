@@ -1,6 +1,8 @@
 // rstep experiment <name>: the parent of the paper's experiments, one sub-command each: timing
 // (section VI-B, app/cmd_timing.cpp, with the MPC baseline) and push, pendulum, beam (sections
 // VI-C to VI-E on the MuJoCo Nao, app/cmd_experiment_trials.cpp). docs/commands.md.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
@@ -9,8 +11,22 @@
 
 namespace rstep::app {
 
+Expected<std::filesystem::path> createStaging(const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const fs::path staging =
+      parent / ("." + out.filename().string() + ".partial-" + std::to_string(getpid()));
+  std::error_code ec;
+  fs::create_directories(staging, ec);
+  if (ec) {
+    return Error{"--out", out.string(),
+                 "could not create " + staging.string() + ": " + ec.message()};
+  }
+  return staging;
+}
+
 Command addExperimentCommand(CLI::App& parent) {
-  std::vector<std::string> names;
+  std::vector<std::string> names{"envelope"};
 #ifdef RSTEP_HAVE_MPC
   names.push_back("timing");
 #endif
@@ -25,6 +41,7 @@ Command addExperimentCommand(CLI::App& parent) {
   // message would not say what is allowed).
   app->require_subcommand(0, 1);
   std::vector<Command> experiments;  // registered before allow_extras(), which they would inherit
+  experiments.push_back(addEnvelopeCommand(*app));
 #ifdef RSTEP_HAVE_MPC
   experiments.push_back(addExperimentTimingCommand(*app));
 #endif

@@ -170,16 +170,9 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
   }
 
   // Everything goes into a staging directory beside --out, moved into it at the end.
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  const fs::path staging =
-      parent / ("." + out.filename().string() + ".partial-" + std::to_string(getpid()));
-  fs::create_directories(staging, ec);
-  if (ec) {
-    return fail(
-        app,
-        "--out = " + out.string() + ": could not create " + staging.string() + ": " + ec.message(),
-        kExitFailure);
-  }
+  auto staged = createStaging(out);
+  if (!staged) return fail(app, staged.error(), kExitFailure);
+  const fs::path staging = *staged;
   const auto abandon = [&staging](int code) {
     std::error_code ignored;
     fs::remove_all(staging, ignored);

@@ -346,6 +346,27 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
 }  // namespace
 #endif
 
+#ifdef RSTEP_HAVE_MUJOCO
+void addMujocoModelOptions(CLI::App& app, ex::MujocoSensorNoise& noise,
+                           std::optional<double>& torque_scale) {
+  app.add_option("--torque-scale", torque_scale,
+                 "mujoco: the leg motors' torque limit as a multiple of the description's "
+                 "max_torque (default " +
+                     formatValue(mujoco::ModelOptions{}.torque_scale) + ", docs/simulation.md)");
+  app.add_option("--joint-noise", noise.joint, "mujoco: encoder noise, std (rad)")
+      ->capture_default_str();
+  app.add_option("--body-angle-noise", noise.body_angle, "mujoco: body angle noise, std (rad)")
+      ->capture_default_str();
+  app.add_option("--gyro-noise", noise.gyro, "mujoco: gyro noise, std (rad/s)")
+      ->capture_default_str();
+  app.add_option("--accelerometer-noise", noise.accelerometer,
+                 "mujoco: accelerometer noise, std (m/s^2)")
+      ->capture_default_str();
+  app.add_option("--fsr-noise", noise.fsr, "mujoco: FSR noise, std per FSR (N)")
+      ->capture_default_str();
+}
+#endif
+
 Command addWalkCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "walk",
@@ -435,21 +456,7 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("X[,Y[,YAW]]");
   app->add_option("--beam-length", mf.beam_length, "mujoco: length of the beam (m)")
       ->capture_default_str();
-  app->add_option("--torque-scale", mf.torque_scale,
-                  "mujoco: the leg motors' torque limit as a multiple of the description's "
-                  "max_torque (default " +
-                      formatValue(mujoco::ModelOptions{}.torque_scale) + ", docs/simulation.md)");
-  app->add_option("--joint-noise", mf.noise.joint, "mujoco: encoder noise, std (rad)")
-      ->capture_default_str();
-  app->add_option("--body-angle-noise", mf.noise.body_angle, "mujoco: body angle noise, std (rad)")
-      ->capture_default_str();
-  app->add_option("--gyro-noise", mf.noise.gyro, "mujoco: gyro noise, std (rad/s)")
-      ->capture_default_str();
-  app->add_option("--accelerometer-noise", mf.noise.accelerometer,
-                  "mujoco: accelerometer noise, std (m/s^2)")
-      ->capture_default_str();
-  app->add_option("--fsr-noise", mf.noise.fsr, "mujoco: FSR noise, std per FSR (N)")
-      ->capture_default_str();
+  addMujocoModelOptions(*app, mf.noise, mf.torque_scale);
 #endif
   return {
       app, [app, o, delay]() -> int {

@@ -14,6 +14,9 @@
 #include "rstep/core/walking_engine.hpp"
 #include "rstep/experiments/lipm_example_output.hpp"
 #include "rstep/sim/lipm_plant.hpp"
+#ifdef RSTEP_HAVE_MUJOCO
+#include "rstep/experiments/mujoco_walk.hpp"
+#endif
 
 namespace rstep::app {
 
@@ -40,6 +43,19 @@ Command addWalkCommand(CLI::App& parent);
 Command addExperimentCommand(CLI::App& parent);
 Command addExperimentTimingCommand(CLI::App& experiment);
 std::vector<Command> addTrialExperimentCommands(CLI::App& experiment);
+/// `rstep experiment envelope` (app/cmd_envelope.cpp): the push-recovery envelope.
+Command addEnvelopeCommand(CLI::App& experiment);
+
+#ifdef RSTEP_HAVE_MUJOCO
+/// The MuJoCo model and sensor options of `rstep walk` and the experiments: --torque-scale and
+/// --joint-noise, --body-angle-noise, --gyro-noise, --accelerometer-noise, --fsr-noise.
+void addMujocoModelOptions(CLI::App& app, experiments::MujocoSensorNoise& noise,
+                           std::optional<double>& torque_scale);
+#endif
+
+/// A staging directory beside `out` (".<name>.partial-<pid>"), created: a run writes there and
+/// publishDirectory moves the files into `out` once complete. The error names --out.
+Expected<std::filesystem::path> createStaging(const std::filesystem::path& out);
 
 /// Comma-separated numbers, between min_count and max_count of them; the error names `what`.
 Expected<std::vector<double>> parseNumbers(const std::string& text, const std::string& what,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
 
 namespace rstep::app {
@@ -39,9 +40,7 @@ int run(int argc, char** argv) {
   app.footer("Every flag, output and exit code: docs/commands.md");
   std::vector<Command> commands{addGainsCommand(app), addLipmExampleCommand(app),
                                 addDemoCommand(app), addWalkCommand(app)};
-#ifdef RSTEP_HAVE_EXPERIMENT
   commands.push_back(addExperimentCommand(app));
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -67,10 +66,14 @@ int run(int argc, char** argv) {
 }  // namespace rstep::app
 
 int main(int argc, char** argv) {
+  // Started by mpirun: this process is one rank of the experiments' campaigns.
+  rstep::experiments::ProcessGroup::initialize(&argc, &argv);
+  int code = rstep::app::kExitFailure;
   try {
-    return rstep::app::run(argc, argv);
+    code = rstep::app::run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rstep: internal error: %s\n", e.what());
-    return rstep::app::kExitFailure;
   }
+  rstep::experiments::ProcessGroup::finalize();
+  return code;
 }

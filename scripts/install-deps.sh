@@ -14,6 +14,7 @@ packages=(
   coinor-libipopt-dev    # tests/mpc: Ipopt cross-checks the MPC's QP solver
   libmujoco-dev          # rstep_mujoco: the simulated Nao (MuJoCo 2.2.2)
   libglfw3-dev xvfb xauth ffmpeg  # rstep_mujoco: off-screen video (GLFW under Xvfb, encoding)
+  libopenmpi-dev openmpi-bin      # experiment campaigns over MPI ranks (mpirun)
 )
 
 missing=()

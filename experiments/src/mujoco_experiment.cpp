@@ -554,22 +554,4 @@ Expected<TrialOutputs> writeTrialOutputs(const TrialExperimentResult& result,
   return outputs;
 }
 
-std::optional<Error> publishDirectory(const std::filesystem::path& staging,
-                                      const std::filesystem::path& dir) {
-  namespace fs = std::filesystem;
-  if (auto e = createOutputDirectory(dir)) return e;
-  std::error_code ec;
-  for (const fs::directory_entry& entry : fs::directory_iterator(staging, ec)) {
-    const fs::path target = dir / entry.path().filename();
-    if (fs::is_directory(target, ec)) fs::remove_all(target, ec);
-    fs::rename(entry.path(), target, ec);
-    if (ec)
-      return Error{"--out", dir.string(),
-                   "could not move " + entry.path().string() + " into it: " + ec.message()};
-  }
-  if (ec) return Error{"--out", staging.string(), "could not be read: " + ec.message()};
-  fs::remove_all(staging, ec);
-  return std::nullopt;
-}
-
 }  // namespace rstep::experiments

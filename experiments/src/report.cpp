@@ -28,18 +28,18 @@ std::string shellQuote(std::string_view word) {
   return out + "'";
 }
 
+// Distinct colours for series without one (gnuplot's own cycle is hard to tell apart).
+constexpr std::array<const char*, 8> kPalette = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                                 "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+
+}  // namespace
+
 // A gnuplot single-quoted string: no escapes are interpreted, a quote is doubled.
 std::string gnuplotQuote(std::string_view text) {
   std::string out = "'";
   for (const char ch : text) out += ch == '\'' ? std::string("''") : std::string(1, ch);
   return out + "'";
 }
-
-// Distinct colours for series without one (gnuplot's own cycle is hard to tell apart).
-constexpr std::array<const char*, 8> kPalette = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                                 "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Files
@@ -269,11 +269,17 @@ Expected<RenderedPlot> renderPlot(const LinePlot& plot, const fs::path& dir, std
     }
   }
   const std::string name(stem);
+  return renderGnuplot(gnuplotScript(plot, name + ".dat", name + ".png"), plotData(plot), dir, stem,
+                       gnuplot);
+}
+
+Expected<RenderedPlot> renderGnuplot(const std::string& script, const std::string& data,
+                                     const fs::path& dir, std::string_view stem,
+                                     const std::optional<fs::path>& gnuplot) {
+  const std::string name(stem);
   RenderedPlot out{dir / (name + ".png"), dir / (name + ".gp"), dir / (name + ".dat"), false};
-  if (auto e = writeTextFile(out.data, plotData(plot))) return *e;
-  if (auto e = writeTextFile(out.script, gnuplotScript(plot, name + ".dat", name + ".png"))) {
-    return *e;
-  }
+  if (auto e = writeTextFile(out.data, data)) return *e;
+  if (auto e = writeTextFile(out.script, script)) return *e;
   if (!gnuplot) return out;
 
   // gnuplot runs in the output directory so that the script names its files relatively and
@@ -341,6 +347,27 @@ MarkdownReport& MarkdownReport::code(std::string_view text) {
   if (!text.empty() && text.back() != '\n') text_ += "\n";
   text_ += "```\n\n";
   return *this;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output directories
+
+std::optional<Error> publishDirectory(const std::filesystem::path& staging,
+                                      const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  if (auto e = createOutputDirectory(dir)) return e;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(staging, ec)) {
+    const fs::path target = dir / entry.path().filename();
+    if (fs::is_directory(target, ec)) fs::remove_all(target, ec);
+    fs::rename(entry.path(), target, ec);
+    if (ec)
+      return Error{"--out", dir.string(),
+                   "could not move " + entry.path().string() + " into it: " + ec.message()};
+  }
+  if (ec) return Error{"--out", staging.string(), "could not be read: " + ec.message()};
+  fs::remove_all(staging, ec);
+  return std::nullopt;
 }
 
 }  // namespace rstep::experiments

@@ -56,6 +56,9 @@ std::optional<Error> validate(const WalkOptions& o) {
         "--delay", o.delay_frames,
         "must be in 0.." + std::to_string(sim::LipmPlantParameters::kMaxDelay) + " (frames)");
   }
+  if (!std::isfinite(o.after_fall) || o.after_fall < 0 || o.after_fall > 60) {
+    return optionError("after_fall", o.after_fall, "must be in [0, 60] (s)");
+  }
   return std::nullopt;
 }
 
@@ -91,7 +94,7 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
   result.foot = description.feet.outline;
   const double dt = parameters.preview.dt;
   const auto frames = static_cast<std::int64_t>(std::llround(options.duration / dt));
-  result.rows.reserve(static_cast<std::size_t>(frames));
+  if (options.log) result.rows.reserve(static_cast<std::size_t>(frames));
   robot->reset(*engine);
   double fall_end = -1;
 
@@ -112,7 +115,7 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
     row.capture_outside = robot->plant().capturePointOutside();
     row.fell = robot->plant().fell();
     row.joints = command.angles;
-    result.rows.push_back(row);
+    if (options.log) result.rows.push_back(row);
     tracker.observe(*engine, row, t, dt, request.walk);
 
     WalkSummary& s = tracker.summary;
@@ -122,7 +125,7 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
       s.fall_reason = robot->plant().fallReason() == sim::FallReason::kZmpOutside
                           ? "zmp_outside"
                           : "capture_point_outside";
-      fall_end = t + 1.0;
+      fall_end = t + options.after_fall;
     }
     if (fall_end >= 0 && t >= fall_end) break;
   }

@@ -17,6 +17,7 @@
 #include "rstep/core/expected.hpp"
 #include "rstep/core/robot_description.hpp"
 #include "rstep/core/walking_engine.hpp"
+#include "rstep/experiments/configuration.hpp"
 #include "rstep/experiments/mujoco_walk.hpp"
 
 namespace rstep::experiments {
@@ -34,12 +35,8 @@ enum class BeamLayout : std::uint8_t {
 };
 const char* beamLayoutName(BeamLayout layout);  ///< "one-foot", "both-feet"
 
-/// One compared configuration of the engine.
-struct TrialConfiguration {
-  std::string name;  ///< "reactive", "no_reactive", "no_observer"
-  bool reactive = true;
-  bool observer = true;
-};
+/// One compared configuration of the engine (configuration.hpp).
+using TrialConfiguration = EngineConfiguration;
 
 /// The configurations an experiment compares: push and pendulum: reactive, no_reactive; beam:
 /// reactive, no_reactive, no_observer (reactive stepping on, observer off).
@@ -169,10 +166,5 @@ struct TrialOutputs {
 Expected<TrialOutputs> writeTrialOutputs(const TrialExperimentResult& result,
                                          const std::filesystem::path& dir,
                                          const std::optional<std::filesystem::path>& gnuplot);
-
-/// Moves every entry of `staging` into `dir` (created; same names replaced), then removes
-/// `staging`: a run's outputs appear together, and only once complete.
-std::optional<Error> publishDirectory(const std::filesystem::path& staging,
-                                      const std::filesystem::path& dir);
 
 }  // namespace rstep::experiments

@@ -27,6 +27,11 @@ std::optional<Error> writeTextFile(const std::filesystem::path& path, std::strin
 /// Creates `dir` and its parents if missing. The error names it as the `--out` directory.
 std::optional<Error> createOutputDirectory(const std::filesystem::path& dir);
 
+/// Moves every entry of `staging` into `dir` (created; same names replaced), then removes
+/// `staging`: a run's outputs appear together, and only once complete.
+std::optional<Error> publishDirectory(const std::filesystem::path& staging,
+                                      const std::filesystem::path& dir);
+
 /// "%.17g": every double printed so that reading it back gives the same double.
 std::string formatExact(double value);
 
@@ -127,6 +132,16 @@ struct RenderedPlot {
 Expected<RenderedPlot> renderPlot(const LinePlot& plot, const std::filesystem::path& dir,
                                   std::string_view stem,
                                   const std::optional<std::filesystem::path>& gnuplot);
+
+/// renderPlot for a script of one's own: writes <dir>/<stem>.gp (`script`, which reads
+/// <stem>.dat and writes <stem>.png, relative to `dir`) and <dir>/<stem>.dat (`data`), then
+/// runs gnuplot in `dir` if given.
+Expected<RenderedPlot> renderGnuplot(const std::string& script, const std::string& data,
+                                     const std::filesystem::path& dir, std::string_view stem,
+                                     const std::optional<std::filesystem::path>& gnuplot);
+
+/// A gnuplot single-quoted string: no escapes are interpreted, a quote is doubled.
+std::string gnuplotQuote(std::string_view text);
 
 /// The warning to print when gnuplot is missing (says how to install it).
 std::string gnuplotMissingWarning();

@@ -33,6 +33,8 @@ struct WalkOptions {
   Eigen::Vector2d com_noise_std = Eigen::Vector2d::Zero();  ///< [m]
   Eigen::Vector2d zmp_noise_std = Eigen::Vector2d::Zero();  ///< [m]
   int delay_frames = 0;  ///< plant sensor delay, compensated by the engine (sensors.delay_frames)
+  double after_fall = 1.0;  ///< the run goes on this long after a fall [s], [0, 60]
+  bool log = true;          ///< keep the per-frame rows (false: the summary and footsteps only)
 };
 
 /// Refuses options outside their ranges (names "--duration", "--push[i]", ...).
@@ -72,7 +74,7 @@ struct WalkResult {
   WalkSummary summary;
 };
 
-/// Runs the walk; stops early one second after a fall. Errors: bad options, parameters.
+/// Runs the walk; stops after_fall seconds after a fall. Errors: bad options, parameters.
 Expected<WalkResult> runLipmWalk(const RobotDescription& description,
                                  const EngineParameters& parameters, const WalkOptions& options);
 

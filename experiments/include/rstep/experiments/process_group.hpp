@@ -1,0 +1,36 @@
+// The processes a campaign of walks runs on: this process alone, or, when the program was
+// started by mpirun (and built with MPI, RSTEP_WITH_MPI), the ranks of MPI_COMM_WORLD. A
+// campaign deals its items to the ranks, each rank runs its own on its threads, and exchange()
+// gives every rank every item's record, so that all ranks hold the same result and rank 0
+// writes the same files as one process would.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rstep::experiments {
+
+class ProcessGroup {
+ public:
+  /// Joins MPI_COMM_WORLD when the environment says mpirun started this process (OpenMPI's
+  /// OMPI_COMM_WORLD_SIZE, PMIx's PMIX_RANK, PMI's PMI_RANK) and the build has MPI; otherwise
+  /// the group is this process alone. Call once from main(), before any thread starts.
+  static void initialize(int* argc, char*** argv);
+  /// Leaves MPI (if joined). Call once at the end of main().
+  static void finalize();
+
+  [[nodiscard]] static int rank();  ///< this process's rank, 0 alone
+  [[nodiscard]] static int size();  ///< number of processes, 1 alone
+  [[nodiscard]] static bool isRoot() { return rank() == 0; }
+  /// Whether this build can join MPI (RSTEP_WITH_MPI).
+  [[nodiscard]] static bool built();
+
+  /// Collective: every rank passes the records of the items it ran (item index in [0, items),
+  /// text); every rank receives all records by index ("" for an item no rank passed). Alone:
+  /// the records themselves.
+  [[nodiscard]] static std::vector<std::string> exchange(
+      int items, const std::vector<std::pair<int, std::string>>& mine);
+};
+
+}  // namespace rstep::experiments

@@ -1,0 +1,43 @@
+// The engine configurations the experiments compare (configuration.hpp).
+#include "rstep/experiments/configuration.hpp"
+
+#include <algorithm>
+
+namespace rstep::experiments {
+
+std::vector<EngineConfiguration> knownConfigurations() {
+  return {{"reactive", true, true}, {"no_reactive", false, true}, {"no_observer", true, false}};
+}
+
+Expected<std::vector<EngineConfiguration>> parseConfigurations(const std::string& list,
+                                                               const std::string& flag) {
+  const std::vector<EngineConfiguration> known = knownConfigurations();
+  std::string names;
+  for (const EngineConfiguration& c : known) names += (names.empty() ? "" : ", ") + c.name;
+  std::vector<EngineConfiguration> chosen;
+  std::vector<std::string> items;
+  for (std::size_t at = 0; !list.empty() && at <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    items.push_back(list.substr(at, comma - at));
+    at = comma + 1;
+  }
+  for (const std::string& item : items) {
+    const auto found = std::find_if(known.begin(), known.end(),
+                                    [&](const EngineConfiguration& c) { return c.name == item; });
+    if (found == known.end()) {
+      return Error{flag, "'" + list + "'",
+                   "'" + item + "' is not a configuration: each name must be one of " + names};
+    }
+    if (std::any_of(chosen.begin(), chosen.end(),
+                    [&](const EngineConfiguration& c) { return c.name == item; })) {
+      return Error{flag, "'" + list + "'", "names '" + item + "' twice: each name at most once"};
+    }
+    chosen.push_back(*found);
+  }
+  if (chosen.empty()) {
+    return Error{flag, "'" + list + "'", "must name at least one configuration of " + names};
+  }
+  return chosen;
+}
+
+}  // namespace rstep::experiments

@@ -1,0 +1,49 @@
+// The push-recovery envelope on the MuJoCo Nao (mujoco_envelope.hpp).
+#include "rstep/experiments/mujoco_envelope.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+namespace rstep::experiments {
+
+EnvelopePlant mujocoEnvelopePlant(const RobotDescription& description,
+                                  const EngineParameters& parameters,
+                                  const MujocoWalkOptions& base) {
+  EnvelopePlant plant;
+  plant.name = "mujoco";
+  plant.control_period = description.control_period;
+  plant.step_duration = parameters.walking.step_duration;
+  plant.walk = [description, parameters,
+                base](const EnvelopeWalk& w) -> Expected<EnvelopeWalkOutcome> {
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    MujocoWalkOptions options = base;
+    options.duration = w.duration;
+    options.reactive = base.reactive && w.configuration.reactive;
+    options.observer = base.observer && w.configuration.observer;
+    options.seed = w.seed;
+    options.log = false;
+    options.after_fall = 0;
+    options.video.reset();
+    options.pushes.clear();
+    if (w.pushed && w.impulse > 0) {
+      mujoco::Push push;
+      push.start = w.push_time;
+      push.duration = w.push_duration;
+      push.force_world = (w.impulse / w.push_duration) *
+                         Eigen::Vector3d(std::cos(w.azimuth_deg * kDeg),
+                                         std::sin(w.azimuth_deg * kDeg), 0.0);
+      options.pushes.push_back(push);
+    }
+    auto walked = runMujocoWalk(description, parameters, options);
+    if (!walked) return walked.error();
+    EnvelopeWalkOutcome outcome;
+    outcome.fell = walked->summary.walk.fell;
+    outcome.fall_time = walked->summary.walk.fall_time;
+    if (w.footsteps) outcome.footsteps = std::move(walked->footsteps);
+    return outcome;
+  };
+  return plant;
+}
+
+}  // namespace rstep::experiments
