@@ -156,7 +156,7 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
   auto result = ex::runEnvelope(plant, options, [&bar, root](int done, int total, long long walks) {
     if (root) bar(done, total, walks);
   });
-  if (!result) return fail(app, result.error(), kExitUsage);
+  if (!result) return root ? fail(app, result.error(), kExitUsage) : kExitUsage;
   if (!root) return kExitOk;  // rank 0 writes the files
 
   auto staging = createStaging(out);

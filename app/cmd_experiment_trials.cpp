@@ -17,6 +17,7 @@
 #include "rstep/config/engine_loader.hpp"
 #include "rstep/config/robot_loader.hpp"
 #include "rstep/experiments/mujoco_experiment.hpp"
+#include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
 
 namespace rstep::app {
@@ -169,10 +170,15 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
                 kExitFailure);
   }
 
-  // Everything goes into a staging directory beside --out, moved into it at the end.
-  auto staged = createStaging(out);
-  if (!staged) return fail(app, staged.error(), kExitFailure);
-  const fs::path staging = *staged;
+  // Everything goes into a staging directory beside --out, moved into it at the end. Under
+  // mpirun rank 0 writes (and renders the videos); the other ranks only run trials.
+  const bool root = ex::ProcessGroup::isRoot();
+  fs::path staging = out;
+  if (root) {
+    auto staged = createStaging(out);
+    if (!staged) return fail(app, staged.error(), kExitFailure);
+    staging = *staged;
+  }
   const auto abandon = [&staging](int code) {
     std::error_code ignored;
     fs::remove_all(staging, ignored);
@@ -182,21 +188,27 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
 
   const ex::TrialExperimentOptions resolved = ex::resolveDefaults(options, parameters);
   const std::size_t configurations = ex::trialConfigurations(experiment).size();
-  std::fprintf(
-      stderr,
-      "experiment %s: %d trials per configuration x %zu configurations, %g s each, %d job%s\n",
-      name.c_str(), *resolved.trials, configurations, *resolved.duration, f.jobs,
-      f.jobs == 1 ? "" : "s");
+  if (root) {
+    std::fprintf(stderr,
+                 "experiment %s: %d trials per configuration x %zu configurations, %g s each, %d "
+                 "job%s x %d process%s\n",
+                 name.c_str(), *resolved.trials, configurations, *resolved.duration, f.jobs,
+                 f.jobs == 1 ? "" : "s", ex::ProcessGroup::size(),
+                 ex::ProcessGroup::size() == 1 ? "" : "es");
+  }
   Progress progress(ex::trialConfigurations(experiment));
   auto result = ex::runTrialExperiment(
-      *robot, parameters, options, [&progress](const ex::TrialResult& t, int finished, int total) {
-        progress(t, finished, total);
+      *robot, parameters, options,
+      [&progress, root](const ex::TrialResult& t, int finished, int total) {
+        if (root) progress(t, finished, total);
       });
   if (!result) {
     const bool video = result.error().parameter.rfind("mujoco.video", 0) == 0;
+    if (!root) return video ? kExitFailure : kExitUsage;
     fail(app, result.error(), video ? kExitFailure : kExitUsage);
     return abandon(video ? kExitFailure : kExitUsage);
   }
+  if (!root) return kExitOk;
   auto outputs = ex::writeTrialOutputs(*result, staging, findGnuplotOrWarn());
   if (!outputs) {
     fail(app, outputs.error(), kExitFailure);

@@ -50,7 +50,7 @@ add_subdirectory(walking)
 add_subdirectory(engine)
 
 # Suites of the optional targets (each folder guards on its target).
-foreach(part mpc mujoco mujoco_experiments)
+foreach(part mpc mujoco mujoco_experiments mpi)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -48,24 +48,6 @@ double median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-// Records of the items exchanged between processes: text with hexadecimal floats, exact.
-std::string hex(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%a", value);
-  return buffer;
-}
-
-std::string errorRecord(const Error& e) {
-  return "!" + e.parameter + '\x1f' + e.value + '\x1f' + e.allowed;
-}
-
-std::optional<Error> parseError(const std::string& record) {
-  if (record.empty() || record[0] != '!') return std::nullopt;
-  const std::size_t a = record.find('\x1f');
-  const std::size_t b = record.find('\x1f', a + 1);
-  return Error{record.substr(1, a - 1), record.substr(a + 1, b - a - 1), record.substr(b + 1)};
-}
-
 std::string csvNumber(double value) { return std::isfinite(value) ? formatExact(value) : ""; }
 
 std::string fixed(double value, int digits) {
@@ -261,9 +243,13 @@ GaitPhase gaitPhaseAt(const std::vector<Footstep>& footsteps, double t, double d
 std::vector<int> scannedCells(const EnvelopeOptions& o, int configuration) {
   std::vector<int> cells;
   const int per = o.directions * o.phases;
+  // Cell k is the (k * per / count)-th in direction-major order; with at most one scan a
+  // direction its phase is advanced by k, so that the scans do not all fall on phase 0.
   for (int k = 0; k < o.scan_cells; ++k) {
-    cells.push_back(configuration * per + static_cast<int>((static_cast<long long>(k) * per) /
-                                                           o.scan_cells));
+    const int i = static_cast<int>((static_cast<long long>(k) * per) / o.scan_cells);
+    const int d = i / o.phases;
+    const int p = o.scan_cells <= o.directions ? (i % o.phases + k) % o.phases : i % o.phases;
+    cells.push_back(configuration * per + d * o.phases + p);
   }
   return cells;
 }
@@ -343,7 +329,7 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
                                         o.time + result.stride * p / o.phases, plant.control_period);
         record += " " + std::string(g.found ? "1" : "0") +
                   (g.support == Side::kLeft ? "L" : "R") + (g.single_support ? "S" : "D") + " " +
-                  hex(g.fraction);
+                  exactText(g.fraction);
       }
       return record;
     }
@@ -355,7 +341,7 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
         return !walked->fell;
       });
       if (!search) return errorRecord(search.error());
-      return hex(search->threshold) + " " + hex(search->step) + " " +
+      return exactText(search->threshold) + " " + exactText(search->step) + " " +
              (search->censored ? "1" : "0") + " " + std::to_string(search->walks);
     }
     const EnvelopeCell& cell = result.cells[static_cast<std::size_t>(
@@ -410,7 +396,7 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
 
   const std::vector<std::string> all = ProcessGroup::exchange(n_items, records);
   for (const std::string& record : all) {
-    if (auto e = parseError(record)) return *e;
+    if (auto e = recordError(record)) return *e;
   }
   for (const std::string& record : all) {
     if (record.empty()) {
@@ -736,10 +722,10 @@ std::pair<std::string, std::string> polarPlot(const EnvelopeResult& result) {
   std::string s;
   s += "# Written by rstep: draws polar.png from polar.dat. To redraw, run gnuplot on this file.\n";
   s += "set terminal pngcairo size 900,950 noenhanced font 'Sans,12'\nset output 'polar.png'\n";
-  s += "set title " +
-       gnuplotQuote("Threshold impulse [N s] by push direction (" + result.plant +
-                    "): 0 = pushed forwards (top), 90 = to the left, 180 = from the front") +
+  s += "set title " + gnuplotQuote("Threshold impulse [N s] by push direction (" + result.plant + ")") +
        "\n";
+  s += "set label 'azimuth of the force [deg]: 0 = pushed forwards, 90 = to the left, 180 = "
+       "from the front' at screen 0.5, 0.02 center\n";
   s += "set polar\nset angles degrees\nset theta top ccw\nset size square\nunset border\n";
   s += "unset xtics\nunset ytics\nset ttics 0,45\nset rtics axis\nset grid polar 45\n";
   s += "set rrange [0:" + formatExact(r) + "]\nset key above horizontal\n";

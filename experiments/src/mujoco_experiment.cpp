@@ -5,12 +5,14 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <numbers>
 #include <random>
 #include <thread>
 #include <utility>
 
+#include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/experiments/trial_statistics.hpp"
 
@@ -60,6 +62,77 @@ std::string percent(double rate) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f %%", 100.0 * rate);
   return buffer;
+}
+
+// A trial's result as a record for the other ranks (ProcessGroup): every field the outputs
+// read, exactly. The log and the video stay with the rank that ran the trial (rank 0).
+std::string trialRecord(const TrialResult& t) {
+  const WalkSummary& w = t.summary.walk;
+  const MujocoWalkSummary& m = t.summary;
+  const auto x = [](double v) { return exactText(v); };
+  const auto i = [](long long v) { return std::to_string(v); };
+  return joinFields({i(t.index), i(t.configuration), std::to_string(t.seed), x(t.draw),
+                     x(t.disturbance_time), x(t.hit_time), x(t.impulse), x(t.momentum_at_hit),
+                     x(t.azimuth_deg), x(t.beam_x), x(t.beam_y), i(w.fell), x(w.fall_time),
+                     w.fall_reason, x(w.duration), i(w.steps), i(w.modified_steps),
+                     x(w.max_zmp_error), x(w.max_com_error), x(w.average_speed.x()),
+                     x(w.average_speed.y()), x(w.average_speed.z()), i(w.ik_clamped_frames),
+                     i(w.nonfinite_frames), m.fall_body, x(m.max_tilt),
+                     x(m.applied_impulse_world.x()), x(m.applied_impulse_world.y()),
+                     x(m.applied_impulse_world.z()), joinFields(m.pushes, '\x1d'),
+                     i(m.pendulum.released), i(m.pendulum.hit_time.has_value()),
+                     x(m.pendulum.hit_time.value_or(0)), x(m.pendulum.momentum_at_hit),
+                     x(m.pendulum.impulse_on_robot), i(m.video_frames)});
+}
+
+std::optional<TrialResult> trialFromRecord(const std::string& record) {
+  const std::vector<std::string> f = splitFields(record);
+  if (f.size() != 36) return std::nullopt;
+  std::size_t k = 0;
+  const auto x = [&] { return std::strtod(f[k++].c_str(), nullptr); };
+  const auto i = [&] { return std::stoll(f[k++]); };
+  TrialResult t;
+  t.index = static_cast<int>(i());
+  t.configuration = static_cast<int>(i());
+  t.seed = std::stoull(f[k++]);
+  t.draw = x();
+  t.disturbance_time = x();
+  t.hit_time = x();
+  t.impulse = x();
+  t.momentum_at_hit = x();
+  t.azimuth_deg = x();
+  t.beam_x = x();
+  t.beam_y = x();
+  WalkSummary& w = t.summary.walk;
+  w.fell = i() != 0;
+  w.fall_time = x();
+  w.fall_reason = f[k++];
+  w.duration = x();
+  w.steps = static_cast<int>(i());
+  w.modified_steps = i();
+  w.max_zmp_error = x();
+  w.max_com_error = x();
+  w.average_speed.x() = x();
+  w.average_speed.y() = x();
+  w.average_speed.z() = x();
+  w.ik_clamped_frames = static_cast<int>(i());
+  w.nonfinite_frames = static_cast<int>(i());
+  MujocoWalkSummary& m = t.summary;
+  m.fall_body = f[k++];
+  m.max_tilt = x();
+  m.applied_impulse_world.x() = x();
+  m.applied_impulse_world.y() = x();
+  m.applied_impulse_world.z() = x();
+  const std::string pushes = f[k++];
+  if (!pushes.empty()) m.pushes = splitFields(pushes, '\x1d');
+  m.pendulum.released = i() != 0;
+  const bool hit = i() != 0;
+  const double hit_time = x();
+  if (hit) m.pendulum.hit_time = hit_time;
+  m.pendulum.momentum_at_hit = x();
+  m.pendulum.impulse_on_robot = x();
+  m.video_frames = static_cast<int>(i());
+  return t;
 }
 
 }  // namespace
@@ -255,6 +328,7 @@ Expected<TrialExperimentResult> runTrialExperiment(const RobotDescription& descr
 
   std::mutex mutex;  // guards finished, first_error and the progress callback
   int finished = 0;
+  int local_total = total;  // the trials this rank runs
   std::optional<Error> first_error;
   std::atomic<bool> failed{false};
   // One trial: its walk, its summary (and for the first of each configuration, its log).
@@ -310,24 +384,55 @@ Expected<TrialExperimentResult> runTrialExperiment(const RobotDescription& descr
     const std::lock_guard<std::mutex> lock(mutex);
     result.trials[static_cast<std::size_t>(index)] = std::move(trial);
     ++finished;
-    if (progress) progress(result.trials[static_cast<std::size_t>(index)], finished, total);
+    if (progress) {
+      progress(result.trials[static_cast<std::size_t>(index)], finished, local_total);
+    }
   };
 
-  // Workers take the trials in index order; with a video, the first trial of each
-  // configuration renders on this thread (OpenGL through GLFW: one thread) meanwhile.
+  // The trials of this rank (ProcessGroup): the first of each configuration (with its log and
+  // video) on rank 0, the others round robin. Workers take them in index order; with a video,
+  // the first trial of each configuration renders on this thread (OpenGL through GLFW: one
+  // thread) meanwhile.
   const bool video = o.video_dir.has_value();
-  std::atomic<int> next{video ? n : 0};
+  const auto owner = [&](int i) { return i < n ? 0 : i % ProcessGroup::size(); };
+  std::vector<int> mine;
+  for (int i = video ? n : 0; i < total; ++i) {
+    if (owner(i) == ProcessGroup::rank()) mine.push_back(i);
+  }
+  local_total = static_cast<int>(mine.size()) + (video && ProcessGroup::isRoot() ? std::min(n, total) : 0);
+  std::atomic<std::size_t> next{0};
   const auto worker = [&] {
-    for (int i = next++; i < total && !failed; i = next++) run(i, false);
+    for (std::size_t k = next++; k < mine.size() && !failed; k = next++) run(mine[k], false);
   };
   std::vector<std::thread> threads;
   threads.reserve(static_cast<std::size_t>(o.jobs));
   for (int j = 0; j < o.jobs; ++j) threads.emplace_back(worker);
-  if (video) {
+  if (video && ProcessGroup::isRoot()) {
     for (int i = 0; i < std::min(n, total) && !failed; ++i) run(i, true);
   }
   for (std::thread& t : threads) t.join();
-  if (first_error) return *first_error;
+
+  // Every rank gets every trial; the records are exact, so a trial reads the same on every rank.
+  std::vector<std::pair<int, std::string>> records;
+  if (first_error) {
+    records.emplace_back(0, errorRecord(*first_error));
+  } else {
+    for (int i = 0; i < total; ++i) {
+      if (owner(i) == ProcessGroup::rank()) {
+        records.emplace_back(i, trialRecord(result.trials[static_cast<std::size_t>(i)]));
+      }
+    }
+  }
+  const std::vector<std::string> all = ProcessGroup::exchange(total, records);
+  for (const std::string& record : all) {
+    if (auto e = recordError(record)) return *e;
+  }
+  for (int i = 0; i < total; ++i) {
+    if (owner(i) == ProcessGroup::rank()) continue;
+    std::optional<TrialResult> t = trialFromRecord(all[static_cast<std::size_t>(i)]);
+    if (!t) return Error{"trial " + std::to_string(i), "no result", "every trial must run"};
+    result.trials[static_cast<std::size_t>(i)] = std::move(*t);
+  }
 
   for (int c = 0; c < n; ++c) {
     ConfigurationOutcome outcome;

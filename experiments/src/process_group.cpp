@@ -3,6 +3,7 @@
 #include "rstep/experiments/process_group.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -110,6 +111,45 @@ std::vector<std::string> ProcessGroup::exchange(
 #endif
   unpack(bytes.data(), bytes.size(), all);
   return all;
+}
+
+std::string exactText(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%a", value);
+  return buffer;
+}
+
+std::string errorRecord(const Error& e) {
+  std::string record(1, '!');
+  record += joinFields({e.parameter, e.value, e.allowed}, '\x1f');
+  return record;
+}
+
+std::optional<Error> recordError(const std::string& record) {
+  if (record.empty() || record[0] != '!') return std::nullopt;
+  const std::vector<std::string> f = splitFields(record.substr(1), '\x1f');
+  if (f.size() != 3) return Error{"record", record.substr(1), "(a malformed error record)"};
+  return Error{f[0], f[1], f[2]};
+}
+
+std::string joinFields(const std::vector<std::string>& fields, char separator) {
+  std::string text;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i > 0) text += separator;
+    text += fields[i];
+  }
+  return text;
+}
+
+std::vector<std::string> splitFields(const std::string& record, char separator) {
+  std::vector<std::string> fields;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t end = record.find(separator, at);
+    fields.push_back(record.substr(at, end == std::string::npos ? std::string::npos : end - at));
+    if (end == std::string::npos) return fields;
+    at = end + 1;
+  }
 }
 
 }  // namespace rstep::experiments

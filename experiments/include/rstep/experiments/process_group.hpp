@@ -5,9 +5,12 @@
 // writes the same files as one process would.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "rstep/core/expected.hpp"
 
 namespace rstep::experiments {
 
@@ -32,5 +35,17 @@ class ProcessGroup {
   [[nodiscard]] static std::vector<std::string> exchange(
       int items, const std::vector<std::pair<int, std::string>>& mine);
 };
+
+// Records of the items exchanged between ranks: text that reads back to the same values.
+
+/// A double as exact text ("%a", hexadecimal), read back bit for bit by std::strtod.
+std::string exactText(double value);
+/// A record that carries an error instead of a result ('!' first).
+std::string errorRecord(const Error& error);
+/// The error of an error record; nothing for a result.
+std::optional<Error> recordError(const std::string& record);
+/// The fields of a record joined with `separator`, and split again (empty fields kept).
+std::string joinFields(const std::vector<std::string>& fields, char separator = '\x1e');
+std::vector<std::string> splitFields(const std::string& record, char separator = '\x1e');
 
 }  // namespace rstep::experiments
