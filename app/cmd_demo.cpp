@@ -1,18 +1,22 @@
 // rstep demo: the paper's experiments on built-in defaults, with a markdown report. For now:
 // the gains of the Nao2012 set and the LIPM example (section VI-A), with the built-in
 // reference and, where ../shared is found, the published one compared with its figures.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <thread>
 
 #include "commands.hpp"
 #include "rstep/config/robot_loader.hpp"
 #include "rstep/experiments/lipm_example_output.hpp"
+#include "rstep/experiments/envelope.hpp"
 #include "rstep/experiments/walk.hpp"
 #ifdef RSTEP_HAVE_MPC
 #include "rstep/mpc/timing_experiment.hpp"
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
+#include "rstep/experiments/mujoco_envelope.hpp"
 #include "rstep/experiments/mujoco_experiment.hpp"
 #endif
 
@@ -172,16 +176,41 @@ int reportPushDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescr
 }
 #endif
 
+// One push-recovery envelope of the demo: runs it on `plant`, writes its outputs into
+// dir/subdir and its section (the command, the table, the polar plot) into the report.
+int reportEnvelopeDemo(const CLI::App& app, ex::MarkdownReport& md, const ex::EnvelopePlant& plant,
+                       const ex::EnvelopeOptions& options, const std::string& title,
+                       const std::string& subdir, const std::string& text, const fs::path& dir,
+                       const std::optional<fs::path>& gnuplot) {
+  auto result = ex::runEnvelope(plant, options);
+  if (!result) return fail(app, result.error(), kExitFailure);
+  auto outputs = ex::writeEnvelopeOutputs(*result, dir / subdir, gnuplot);
+  if (!outputs) return fail(app, outputs.error(), kExitFailure);
+  md.heading(2, title).paragraph(text + " " + std::to_string(result->walks) +
+                                 " walks. Every cell: [" + subdir + "/envelope.csv](" + subdir +
+                                 "/envelope.csv); the report: [" + subdir + "/envelope.md](" +
+                                 subdir + "/envelope.md).");
+  ex::addEnvelopeTable(md, *result);
+  if (outputs->plots_rendered) {
+    md.image("threshold impulse per direction (median and min over the phases)",
+             subdir + "/polar.png");
+    md.image("reactive: threshold impulse per direction and phase",
+             subdir + "/heatmap_reactive.png");
+  }
+  return kExitOk;
+}
+
 // Runs every stage, writing into `dir`; returns the exit code.
 int runDemo(const CLI::App& app, const fs::path& dir) {
   const std::optional<fs::path> reference = findPublishedReference();
-  int count = 5;
+  int count = 6;
 #ifdef RSTEP_HAVE_MPC
   ++count;
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
-  ++count;
+  count += 2;
 #endif
+  const int jobs = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
   const auto gnuplot = findGnuplotOrWarn();
   ex::MarkdownReport md;
   md.heading(1, "rstep demo")
@@ -281,10 +310,32 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
              rows);
   }
 
+  // The push-recovery envelope on the LIPM robot with the defaults of the command.
+  stage(5, count, "push-recovery envelope on the LIPM robot: 2 configurations x 8 directions x "
+                  "10 phases, bisection to 0.05 N s");
+  {
+    auto robot = config::loadRobotDescription(defaultRobotFile());
+    if (!robot) return fail(app, robot.error(), kExitUsage);
+    ex::EnvelopeOptions options;
+    options.jobs = jobs;
+    const ex::EnvelopePlant plant =
+        ex::lipmEnvelopePlant(*robot, EngineParameters{}, ex::WalkOptions{});
+    if (const int code = reportEnvelopeDemo(
+            app, md, plant, options, "Push-recovery envelope on the LIPM robot", "envelope-lipm",
+            "`rstep experiment envelope --plant lipm` (the defaults): walking at 0.1 m/s, a "
+            "force pulse of 0.1 s from 8 directions (0 = pushed forwards, 180 = from the front) "
+            "at 10 moments of one stride from 4 s; per cell the largest impulse the robot "
+            "survives (bisection on a grid of 0.05 N s up to 6 N s), with and without reactive "
+            "stepping (docs/experiments.md, \"Envelope\").",
+            dir, gnuplot)) {
+      return code;
+    }
+  }
+
 #ifdef RSTEP_HAVE_MPC
   // The paper's timing comparison (section VI-B): the preview engine's frame against the MPC
   // with automatic footstep placement, on the same machine in the same run.
-  stage(5, count, "timing: preview engine frame vs MPC (10 Hz and 100 Hz, fixed and varying)");
+  stage(6, count, "timing: preview engine frame vs MPC (10 Hz and 100 Hz, fixed and varying)");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);
@@ -316,7 +367,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 #ifdef RSTEP_HAVE_MUJOCO
   // Experiment C on the MuJoCo Nao with and without reactive stepping: the paper's push from the
   // front (one trial each way) and the push from behind that this model recovers from (ten).
-  stage(count - 1, count,
+  stage(count - 2, count,
         "walking engine on the MuJoCo Nao: pushes from the front and from behind, with and "
         "without reactive stepping");
   {
@@ -365,6 +416,29 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
       if (const int code = reportPushDemo(app, md, *robot, *parameters, demo, dir, gnuplot)) {
         return code;
       }
+    }
+
+    // The envelope on the MuJoCo Nao, coarser than the command's defaults so that it takes
+    // well under a minute on two cores (the defaults: docs/experiments.md, "Envelope").
+    stage(count - 1, count,
+          "push-recovery envelope on the MuJoCo Nao (coarse: 4 directions x 4 phases, 0.25 N s)");
+    ex::EnvelopeOptions options;
+    options.directions = 4;
+    options.phases = 4;
+    options.resolution = 0.25;
+    options.jobs = jobs;
+    options.parameters_source = "`data/engine/mujoco.yaml`";
+    const ex::EnvelopePlant plant =
+        ex::mujocoEnvelopePlant(*robot, *parameters, ex::MujocoWalkOptions{});
+    if (const int code = reportEnvelopeDemo(
+            app, md, plant, options, "Push-recovery envelope on the MuJoCo Nao (coarse)",
+            "envelope-mujoco",
+            "`rstep experiment envelope --plant mujoco --directions 4 --phases 4 --resolution "
+            "0.25`: the same campaign on the simulated Nao with data/engine/mujoco.yaml, "
+            "coarser than the defaults (8 directions, 10 phases, 0.05 N s: about three minutes "
+            "on two cores) to keep the demo short.",
+            dir, gnuplot)) {
+      return code;
     }
   }
 #endif

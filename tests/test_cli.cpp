@@ -253,6 +253,11 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(fs::exists(dir / "gains.json"));
   EXPECT_TRUE(fs::exists(dir / "lipm-builtin" / "summary.json"));
   EXPECT_NE(report.find("gnuplot-nox"), std::string::npos);  // plots skipped, and said so
+  // The LIPM envelope with the command's defaults: 8 directions, both configurations.
+  EXPECT_TRUE(fs::exists(dir / "envelope-lipm" / "envelope.json"));
+  EXPECT_EQ(lines(readFile(dir / "envelope-lipm" / "envelope.csv")).size(), 1u + 2u * 8u * 10u);
+  EXPECT_NE(report.find("Push-recovery envelope on the LIPM robot"), std::string::npos);
+  EXPECT_NE(report.find("median ratio reactive / no_reactive"), std::string::npos);
 #ifdef RSTEP_HAVE_MUJOCO
   // One push trial on the MuJoCo Nao with and one without reactive stepping.
   EXPECT_TRUE(
@@ -262,6 +267,7 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(fs::exists(dir / "mujoco-push" / "trials.csv"));
   EXPECT_NE(report.find("| reactive | 6."), std::string::npos) << report;
   EXPECT_NE(report.find("| no_reactive | 6."), std::string::npos) << report;
+  EXPECT_EQ(lines(readFile(dir / "envelope-mujoco" / "envelope.csv")).size(), 1u + 2u * 4u * 4u);
 #endif
   // rstep finds ../shared beside its source tree, as the test does.
   if (fs::exists(kPublishedFile)) {

@@ -551,27 +551,9 @@ std::string envelopeJson(const EnvelopeResult& result) {
   return json.text() + "\n";
 }
 
-std::string envelopeMarkdown(const EnvelopeResult& result, bool plots_rendered) {
+void addEnvelopeTable(MarkdownReport& md, const EnvelopeResult& result) {
   const EnvelopeOptions& o = result.options;
   const int nc = static_cast<int>(o.configurations.size());
-  MarkdownReport md;
-  md.heading(1, "rstep experiment envelope (" + result.plant + ")");
-  char setup[900];
-  std::snprintf(setup, sizeof setup,
-                "Walking at (%.3g m/s, %.3g m/s, %.3g rad/s) on the %s plant; a force pulse of "
-                "%.4g s on the body from %d directions (azimuth of the force, 0 = pushed "
-                "forwards, 180 = from the front) at %d moments of one stride (%.4g s, pushes "
-                "from %.4g s); every walk lasts %.4g s (the latest pulse's end + %.4g s). Per "
-                "cell, the threshold is the largest impulse survived, found by bisection on a "
-                "grid of %.4g N s up to %.4g N s (a threshold of %.4g means it survived the "
-                "largest). %lld walks; seed %llu; engine parameters: %s.",
-                o.speed.x(), o.speed.y(), o.speed.z(), result.plant.c_str(), o.push_duration,
-                o.directions, o.phases, result.stride, o.time, result.walk_duration, o.settle,
-                o.impulse_max / impulseGridSize(o.impulse_max, o.resolution), o.impulse_max,
-                o.impulse_max, result.walks, static_cast<unsigned long long>(o.seed),
-                o.parameters_source.c_str());
-  md.paragraph(setup);
-
   int reactive = -1, no_reactive = -1;
   for (int c = 0; c < nc; ++c) {
     if (o.configurations[static_cast<std::size_t>(c)].name == "reactive") reactive = c;
@@ -640,6 +622,29 @@ std::string envelopeMarkdown(const EnvelopeResult& result, bool plots_rendered) 
                  ", the same in " + std::to_string(same) + " of " +
                  std::to_string(o.directions * o.phases) + " cells.");
   }
+}
+
+std::string envelopeMarkdown(const EnvelopeResult& result, bool plots_rendered) {
+  const EnvelopeOptions& o = result.options;
+  MarkdownReport md;
+  md.heading(1, "rstep experiment envelope (" + result.plant + ")");
+  char setup[900];
+  std::snprintf(setup, sizeof setup,
+                "Walking at (%.3g m/s, %.3g m/s, %.3g rad/s) on the %s plant; a force pulse of "
+                "%.4g s on the body from %d directions (azimuth of the force, 0 = pushed "
+                "forwards, 180 = from the front) at %d moments of one stride (%.4g s, pushes "
+                "from %.4g s); every walk lasts %.4g s (the latest pulse's end + %.4g s). Per "
+                "cell, the threshold is the largest impulse survived, found by bisection on a "
+                "grid of %.4g N s up to %.4g N s (a threshold of %.4g means it survived the "
+                "largest). %lld walks; seed %llu; engine parameters: %s.",
+                o.speed.x(), o.speed.y(), o.speed.z(), result.plant.c_str(), o.push_duration,
+                o.directions, o.phases, result.stride, o.time, result.walk_duration, o.settle,
+                o.impulse_max / impulseGridSize(o.impulse_max, o.resolution), o.impulse_max,
+                o.impulse_max, result.walks, static_cast<unsigned long long>(o.seed),
+                o.parameters_source.c_str());
+  md.paragraph(setup);
+
+  addEnvelopeTable(md, result);
   if (plots_rendered) {
     md.image("threshold impulse per direction (median and min over the phases)", "polar.png");
     for (const EngineConfiguration& c : o.configurations) {

@@ -23,6 +23,7 @@
 #include "rstep/core/robot_description.hpp"
 #include "rstep/core/walking_engine.hpp"
 #include "rstep/experiments/configuration.hpp"
+#include "rstep/experiments/report.hpp"
 #include "rstep/experiments/walk.hpp"
 
 namespace rstep::experiments {
@@ -168,6 +169,11 @@ struct DirectionSummary {
   double min = 0;
 };
 std::vector<DirectionSummary> directionSummaries(const EnvelopeResult& result, int configuration);
+
+/// envelope.md's table: per direction the median and min threshold of every configuration and
+/// the median ratio reactive / no_reactive (when both are compared), the row over all cells,
+/// the cell-by-cell comparison, and a warning for a configuration whose undisturbed walk fell.
+void addEnvelopeTable(MarkdownReport& md, const EnvelopeResult& result);
 
 std::string envelopeCsv(const EnvelopeResult& result);
 std::string envelopeJson(const EnvelopeResult& result);
