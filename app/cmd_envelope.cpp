@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -49,22 +50,36 @@ class EnvelopeBar {
  public:
   EnvelopeBar() : tty_(isatty(fileno(stderr)) != 0), start_(std::chrono::steady_clock::now()) {}
 
-  void operator()(int done, int total, long long walks) {
+  void operator()(const ex::EnvelopeProgressState& p) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double left = done > 0 ? elapsed * (total - done) / done : 0.0;
-    if (!tty_ && done != total && done * 10 / total == (done - 1) * 10 / total) return;
+    // From the walks: an item's cost varies (a scan runs the whole grid); the bound counts a
+    // full bisection for every cell, so the estimate errs long.
+    const double left =
+        p.walks > 0 ? elapsed * static_cast<double>(std::max(0LL, p.walks_bound - p.walks)) /
+                          static_cast<double>(p.walks)
+                    : 0.0;
+    const bool last = p.done == p.total;
+    const int tenth = p.walks_bound > 0 ? static_cast<int>(10 * std::min(p.walks, p.walks_bound) /
+                                                           p.walks_bound)
+                                        : 10;
+    if (!tty_ && !last && tenth == last_tenth_) return;  // a line every tenth of the walks
+    last_tenth_ = tenth;
     constexpr int kWidth = 30;
-    const int filled = total > 0 ? kWidth * done / total : kWidth;
+    const int filled = p.walks_bound > 0
+                           ? static_cast<int>(kWidth * std::min(p.walks, p.walks_bound) /
+                                              p.walks_bound)
+                           : kWidth;
     std::fprintf(stderr, "%s[%s%s] %d/%d items, %lld walks, %.0f s, ~%.0f s left%s",
-                 tty_ ? "\r" : "", std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), done, total,
-                 walks, elapsed, left, tty_ && done != total ? "" : "\n");
+                 tty_ ? "\r" : "", std::string(static_cast<std::size_t>(last ? kWidth : filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(last ? 0 : kWidth - filled), '.').c_str(),
+                 p.done, p.total, p.walks, elapsed, last ? 0.0 : left, tty_ && !last ? "" : "\n");
     std::fflush(stderr);
   }
 
  private:
   bool tty_;
+  int last_tenth_ = 0;
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -153,8 +168,8 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
                  ex::ProcessGroup::size() == 1 ? "" : "es");
   }
   EnvelopeBar bar;
-  auto result = ex::runEnvelope(plant, options, [&bar, root](int done, int total, long long walks) {
-    if (root) bar(done, total, walks);
+  auto result = ex::runEnvelope(plant, options, [&bar, root](const ex::EnvelopeProgressState& p) {
+    if (root) bar(p);
   });
   if (!result) return root ? fail(app, result.error(), kExitUsage) : kExitUsage;
   if (!root) return kExitOk;  // rank 0 writes the files

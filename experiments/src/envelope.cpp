@@ -364,9 +364,13 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
   std::vector<std::pair<int, std::string>> records(mine.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
-  std::mutex mutex;  // guards done, walks and the progress callback
-  int done = 0;
-  long long walks = 0;
+  std::mutex mutex;  // guards the progress state and the callback
+  EnvelopeProgressState state;
+  state.total = static_cast<int>(mine.size());
+  const int search_walks = 1 + static_cast<int>(std::ceil(std::log2(static_cast<double>(grid))));
+  for (const int item : mine) {
+    state.walks_bound += item < n_base ? 1 : item < n_base + n_cells ? search_walks : grid + 1;
+  }
   const auto worker = [&] {
     for (std::size_t k = next++; k < mine.size() && !failed; k = next++) {
       const int item = mine[k];
@@ -380,9 +384,9 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
       }
       records[k] = {item, std::move(record)};
       const std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      walks += item_walks;
-      if (progress) progress(done, static_cast<int>(mine.size()), walks);
+      ++state.done;
+      state.walks += item_walks;
+      if (progress) progress(state);
     }
   };
   std::vector<std::thread> threads;

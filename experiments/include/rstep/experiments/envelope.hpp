@@ -151,9 +151,14 @@ struct EnvelopeResult {
   [[nodiscard]] const EnvelopeCell& cell(int configuration, int direction, int phase) const;
 };
 
-/// Called after every finished item (cell or scan) of this process: items done and total on
-/// this process, walks run so far on it.
-using EnvelopeProgress = std::function<void(int done, int total, long long walks)>;
+/// After every finished item (undisturbed walk, cell or scan) of this process.
+struct EnvelopeProgressState {
+  int done = 0;                ///< items finished on this process
+  int total = 0;               ///< items of this process
+  long long walks = 0;         ///< walks run so far on this process
+  long long walks_bound = 0;   ///< at most this many walks on this process (for an estimate)
+};
+using EnvelopeProgress = std::function<void(const EnvelopeProgressState&)>;
 
 /// Runs the campaign: the undisturbed walk of every configuration (gait phases), then every
 /// cell's threshold search and the scans, spread over the ProcessGroup's ranks and `jobs`
