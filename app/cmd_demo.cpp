@@ -9,8 +9,8 @@
 
 #include "commands.hpp"
 #include "rstep/config/robot_loader.hpp"
-#include "rstep/experiments/lipm_example_output.hpp"
 #include "rstep/experiments/envelope.hpp"
+#include "rstep/experiments/lipm_example_output.hpp"
 #include "rstep/experiments/walk.hpp"
 #ifdef RSTEP_HAVE_MPC
 #include "rstep/mpc/timing_experiment.hpp"
@@ -311,8 +311,9 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
   }
 
   // The push-recovery envelope on the LIPM robot with the defaults of the command.
-  stage(5, count, "push-recovery envelope on the LIPM robot: 2 configurations x 8 directions x "
-                  "10 phases, bisection to 0.05 N s");
+  stage(5, count,
+        "push-recovery envelope on the LIPM robot: 2 configurations x 8 directions x "
+        "10 phases, bisection to 0.05 N s");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);

@@ -60,18 +60,19 @@ class EnvelopeBar {
                           static_cast<double>(p.walks)
                     : 0.0;
     const bool last = p.done == p.total;
-    const int tenth = p.walks_bound > 0 ? static_cast<int>(10 * std::min(p.walks, p.walks_bound) /
-                                                           p.walks_bound)
-                                        : 10;
+    const int tenth = p.walks_bound > 0
+                          ? static_cast<int>(10 * std::min(p.walks, p.walks_bound) / p.walks_bound)
+                          : 10;
     if (!tty_ && !last && tenth == last_tenth_) return;  // a line every tenth of the walks
     last_tenth_ = tenth;
     constexpr int kWidth = 30;
-    const int filled = p.walks_bound > 0
-                           ? static_cast<int>(kWidth * std::min(p.walks, p.walks_bound) /
-                                              p.walks_bound)
-                           : kWidth;
+    const int filled =
+        p.walks_bound > 0
+            ? static_cast<int>(kWidth * std::min(p.walks, p.walks_bound) / p.walks_bound)
+            : kWidth;
     std::fprintf(stderr, "%s[%s%s] %d/%d items, %lld walks, %.0f s, ~%.0f s left%s",
-                 tty_ ? "\r" : "", std::string(static_cast<std::size_t>(last ? kWidth : filled), '#').c_str(),
+                 tty_ ? "\r" : "",
+                 std::string(static_cast<std::size_t>(last ? kWidth : filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(last ? 0 : kWidth - filled), '.').c_str(),
                  p.done, p.total, p.walks, elapsed, last ? 0.0 : left, tty_ && !last ? "" : "\n");
     std::fflush(stderr);

@@ -197,11 +197,11 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
                  ex::ProcessGroup::size() == 1 ? "" : "es");
   }
   Progress progress(ex::trialConfigurations(experiment));
-  auto result = ex::runTrialExperiment(
-      *robot, parameters, options,
-      [&progress, root](const ex::TrialResult& t, int finished, int total) {
-        if (root) progress(t, finished, total);
-      });
+  auto result =
+      ex::runTrialExperiment(*robot, parameters, options,
+                             [&progress, root](const ex::TrialResult& t, int finished, int total) {
+                               if (root) progress(t, finished, total);
+                             });
   if (!result) {
     const bool video = result.error().parameter.rfind("mujoco.video", 0) == 0;
     if (!root) return video ? kExitFailure : kExitUsage;

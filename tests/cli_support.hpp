@@ -20,7 +20,6 @@ namespace rstep::test {
 
 namespace fs = std::filesystem;
 
-
 // A PATH without gnuplot (and without anything else: rstep needs nothing from PATH).
 inline const std::string kNoGnuplot = "PATH=/nonexistent-rstep-test ";
 
@@ -189,7 +188,8 @@ inline Json parseJson(const std::string& text) {
 }
 
 // Every element an array of `width` numbers.
-inline void expectRowsOf(const Json& j, std::size_t rows, std::size_t width, const std::string& name) {
+inline void expectRowsOf(const Json& j, std::size_t rows, std::size_t width,
+                         const std::string& name) {
   ASSERT_EQ(j.kind, Json::kArray) << name;
   ASSERT_EQ(j.items.size(), rows) << name;
   for (const Json& row : j.items) {

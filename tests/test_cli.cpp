@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "rstep/experiments/report.hpp"
 #include "cli_support.hpp"
+#include "rstep/experiments/report.hpp"
 #include "temp_dir.hpp"
 
 namespace {

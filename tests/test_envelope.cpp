@@ -58,9 +58,8 @@ TEST(EnvelopeBisection, TheGridIsEvenWhenTheResolutionDoesNotDivideTheRange) {
   EXPECT_EQ(ex::impulseGridSize(1.0, 0.3), 4);
   EXPECT_EQ(ex::impulseGridSize(6.0, 0.05), 120);
   EXPECT_EQ(ex::impulseGridSize(1.0, 1.0), 1);
-  auto search = ex::findThreshold(1.0, 0.3, [](double impulse) -> rstep::Expected<bool> {
-    return impulse < 0.6;
-  });
+  auto search = ex::findThreshold(
+      1.0, 0.3, [](double impulse) -> rstep::Expected<bool> { return impulse < 0.6; });
   ASSERT_TRUE(search);
   EXPECT_DOUBLE_EQ(search->step, 0.25);
   EXPECT_DOUBLE_EQ(search->threshold, 0.5);
@@ -138,8 +137,8 @@ ex::EnvelopePlant syntheticPlant(std::atomic<int>* walks, bool non_monotone = fa
   plant.name = "synthetic";
   plant.control_period = 0.01;
   plant.step_duration = 0.25;
-  plant.walk = [walks, non_monotone](const ex::EnvelopeWalk& w)
-      -> rstep::Expected<ex::EnvelopeWalkOutcome> {
+  plant.walk =
+      [walks, non_monotone](const ex::EnvelopeWalk& w) -> rstep::Expected<ex::EnvelopeWalkOutcome> {
     if (walks != nullptr) ++*walks;
     ex::EnvelopeWalkOutcome outcome;
     const double t = syntheticThreshold(w);
@@ -284,7 +283,8 @@ TEST(CliEnvelope, AThresholdIsSurvivedAndTwoStepsMoreFallTheRobotInRstepWalk) {
   const TempDir dir;
   const Outcome r = rstep(
       "experiment envelope --plant lipm --directions 2 --phases 2 --resolution 0.1 "
-      "--configurations reactive,no_reactive --jobs 2 --out " + quote((dir / "env").string()),
+      "--configurations reactive,no_reactive --jobs 2 --out " +
+          quote((dir / "env").string()),
       kNoGnuplot);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* file : {"envelope.csv", "envelope.json", "envelope.md", "polar.gp",
@@ -308,16 +308,15 @@ TEST(CliEnvelope, AThresholdIsSurvivedAndTwoStepsMoreFallTheRobotInRstepWalk) {
       const std::string push = cell["push_time_s"] + ":" +
                                rstep::experiments::formatExact(force * std::cos(azimuth)) + "," +
                                rstep::experiments::formatExact(force * std::sin(azimuth)) + ":0.1";
-      const Outcome walk =
-          rstep("walk --plant lipm --duration " + rstep::experiments::formatExact(duration) +
-                    " --push " + push + (cell["configuration"] == "reactive" ? "" : " --no-reactive") +
-                    " --out " + quote((dir / "walk").string()),
-                kNoGnuplot);
+      const Outcome walk = rstep("walk --plant lipm --duration " +
+                                     rstep::experiments::formatExact(duration) + " --push " + push +
+                                     (cell["configuration"] == "reactive" ? "" : " --no-reactive") +
+                                     " --out " + quote((dir / "walk").string()),
+                                 kNoGnuplot);
       ASSERT_EQ(walk.exit_code, 0) << walk.err;
-      const bool fell = readFile(dir / "walk" / "summary.json").find("\"fell\": true") !=
-                        std::string::npos;
-      EXPECT_EQ(fell, impulse > threshold)
-          << csv[i] << " at " << impulse << " N s: " << walk.out;
+      const bool fell =
+          readFile(dir / "walk" / "summary.json").find("\"fell\": true") != std::string::npos;
+      EXPECT_EQ(fell, impulse > threshold) << csv[i] << " at " << impulse << " N s: " << walk.out;
       ++rechecked;
     }
   }

@@ -16,6 +16,7 @@
 
 #include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
+#include "rstep/experiments/seed.hpp"
 
 namespace rstep::experiments {
 namespace {
@@ -27,28 +28,12 @@ Error optionError(const std::string& name, double value, const std::string& allo
   return Error{name, formatValue(value), allowed};
 }
 
-// SplitMix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
-std::uint64_t splitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-// The noise seed of the cells of (direction, phase): the same for every configuration, so
-// that configurations are compared on the same noise.
-std::uint64_t cellSeed(std::uint64_t seed, int direction_phase) {
-  return splitMix64(splitMix64(seed) ^ static_cast<std::uint64_t>(direction_phase));
-}
-
 double median(std::vector<double> values) {
   if (values.empty()) return kNaN;
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
-
-std::string csvNumber(double value) { return std::isfinite(value) ? formatExact(value) : ""; }
 
 std::string fixed(double value, int digits) {
   if (!std::isfinite(value)) return "-";
@@ -98,6 +83,11 @@ Expected<ThresholdSearch> findThreshold(double impulse_max, double resolution,
 // ---------------------------------------------------------------------------------------------
 // The LIPM plant
 
+Eigen::Vector2d EnvelopeWalk::force() const {
+  return impulse / push_duration *
+         Eigen::Vector2d(std::cos(azimuth_deg * kDeg), std::sin(azimuth_deg * kDeg));
+}
+
 EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
                                 const EngineParameters& parameters, const WalkOptions& base) {
   EnvelopePlant plant;
@@ -119,9 +109,7 @@ EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
       push.kind = sim::PushKind::kForce;
       push.time = w.push_time;
       push.duration = w.push_duration;
-      const double force = w.impulse / w.push_duration;
-      push.value = force * Eigen::Vector2d(std::cos(w.azimuth_deg * kDeg),
-                                           std::sin(w.azimuth_deg * kDeg));
+      push.value = w.force();
       options.pushes.push_back(push);
     }
     auto walked = runLipmWalk(description, parameters, options);
@@ -167,9 +155,9 @@ std::optional<Error> validate(const EnvelopeOptions& o) {
                            formatValue(o.impulse_max) + "] (N s)");
   }
   if (impulseGridSize(o.impulse_max, o.resolution) > 100000) {
-    return optionError("--resolution", o.resolution,
-                       "must be >= --impulse-max / 100000 = " + formatValue(o.impulse_max / 1e5) +
-                           " (N s)");
+    return optionError(
+        "--resolution", o.resolution,
+        "must be >= --impulse-max / 100000 = " + formatValue(o.impulse_max / 1e5) + " (N s)");
   }
   if (!std::isfinite(o.settle) || o.settle <= 0 || o.settle > 600) {
     return optionError("--settle", o.settle, "must be in (0, 600] (s)");
@@ -260,8 +248,9 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
                                      const EnvelopeProgress& progress) {
   if (auto e = validate(options)) return *e;
   if (!plant.walk || !(plant.control_period > 0) || !(plant.step_duration > 0)) {
-    return Error{"envelope plant", plant.name, "needs a walk function, a control period and a "
-                                               "step duration"};
+    return Error{"envelope plant", plant.name,
+                 "needs a walk function, a control period and a "
+                 "step duration"};
   }
   EnvelopeResult result;
   result.plant = plant.name;
@@ -288,7 +277,8 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
         cell.phase = p;
         cell.azimuth_deg = 360.0 * d / o.directions;
         cell.push_time = o.time + result.stride * p / o.phases;
-        cell.seed = cellSeed(o.seed, d * o.phases + p);
+        // The same for every configuration: they are compared on the same noise.
+        cell.seed = derivedSeed(o.seed, static_cast<std::uint64_t>(d * o.phases + p));
       }
     }
   }
@@ -325,21 +315,21 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
       if (!walked) return errorRecord(walked.error());
       std::string record = walked->fell ? "1" : "0";
       for (int p = 0; p < o.phases; ++p) {
-        const GaitPhase g = gaitPhaseAt(walked->footsteps,
-                                        o.time + result.stride * p / o.phases, plant.control_period);
-        record += " " + std::string(g.found ? "1" : "0") +
-                  (g.support == Side::kLeft ? "L" : "R") + (g.single_support ? "S" : "D") + " " +
-                  exactText(g.fraction);
+        const GaitPhase g = gaitPhaseAt(walked->footsteps, o.time + result.stride * p / o.phases,
+                                        plant.control_period);
+        record += " " + std::string(g.found ? "1" : "0") + (g.support == Side::kLeft ? "L" : "R") +
+                  (g.single_support ? "S" : "D") + " " + exactText(g.fraction);
       }
       return record;
     }
     if (item < n_base + n_cells) {
       const EnvelopeCell& cell = result.cells[static_cast<std::size_t>(item - n_base)];
-      auto search = findThreshold(o.impulse_max, o.resolution, [&](double impulse) -> Expected<bool> {
-        auto walked = plant.walk(walkOf(cell, impulse));
-        if (!walked) return walked.error();
-        return !walked->fell;
-      });
+      auto search =
+          findThreshold(o.impulse_max, o.resolution, [&](double impulse) -> Expected<bool> {
+            auto walked = plant.walk(walkOf(cell, impulse));
+            if (!walked) return walked.error();
+            return !walked->fell;
+          });
       if (!search) return errorRecord(search.error());
       return exactText(search->threshold) + " " + exactText(search->step) + " " +
              (search->censored ? "1" : "0") + " " + std::to_string(search->walks);
@@ -420,9 +410,8 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
       std::string flags, fraction;
       in >> flags >> fraction;
       for (int d = 0; d < o.directions; ++d) {
-        EnvelopeCell& cell = result.cells[static_cast<std::size_t>((c * o.directions + d) *
-                                                                       o.phases +
-                                                                   p)];
+        EnvelopeCell& cell =
+            result.cells[static_cast<std::size_t>((c * o.directions + d) * o.phases + p)];
         cell.support = flags.size() > 1 && flags[1] == 'R' ? Side::kRight : Side::kLeft;
         cell.single_support = flags.size() > 2 && flags[2] == 'S';
         cell.step_fraction = std::strtod(fraction.c_str(), nullptr);
@@ -501,8 +490,8 @@ std::string envelopeScanCsv(const EnvelopeResult& result) {
   for (const EnvelopeScan& s : result.scans) {
     const EnvelopeCell& c = result.cells[static_cast<std::size_t>(s.cell)];
     for (std::size_t i = 0; i < s.impulses.size(); ++i) {
-      text += result.options.configurations[static_cast<std::size_t>(c.configuration)].name +
-              "," + formatExact(c.azimuth_deg) + "," + std::to_string(c.phase) + "," +
+      text += result.options.configurations[static_cast<std::size_t>(c.configuration)].name + "," +
+              formatExact(c.azimuth_deg) + "," + std::to_string(c.phase) + "," +
               formatExact(c.push_time) + "," + formatExact(s.impulses[i]) + "," +
               (s.fell[i] ? "1" : "0") + "\n";
     }
@@ -515,8 +504,7 @@ std::string envelopeJson(const EnvelopeResult& result) {
   std::string configurations = "[";
   for (std::size_t c = 0; c < o.configurations.size(); ++c) {
     std::string directions = "[";
-    const std::vector<DirectionSummary> summaries =
-        directionSummaries(result, static_cast<int>(c));
+    const std::vector<DirectionSummary> summaries = directionSummaries(result, static_cast<int>(c));
     for (std::size_t d = 0; d < summaries.size(); ++d) {
       const DirectionSummary& s = summaries[d];
       directions += std::string(d ? ", " : "") + "{\"azimuth_deg\": " + jsonNumber(s.azimuth_deg) +
@@ -525,9 +513,9 @@ std::string envelopeJson(const EnvelopeResult& result) {
                     ", \"min_ns\": " + jsonNumber(s.min) + "}";
     }
     directions += "]";
-    configurations += std::string(c ? ",\n    " : "\n    ") + "{\"name\": " +
-                      jsonString(o.configurations[c].name) + ", \"baseline_fell\": " +
-                      (result.baseline_fell[c] ? "true" : "false") +
+    configurations += std::string(c ? ",\n    " : "\n    ") +
+                      "{\"name\": " + jsonString(o.configurations[c].name) +
+                      ", \"baseline_fell\": " + (result.baseline_fell[c] ? "true" : "false") +
                       ", \"directions\": " + directions + "}";
   }
   configurations += "\n  ]";
@@ -577,12 +565,15 @@ void addEnvelopeTable(MarkdownReport& md, const EnvelopeResult& result) {
   for (int d = 0; d < o.directions; ++d) {
     std::vector<std::string> row{fixed(360.0 * d / o.directions, 1)};
     for (int c = 0; c < nc; ++c) {
-      row.push_back(fixed(summaries[static_cast<std::size_t>(c)][static_cast<std::size_t>(d)].median, 2));
-      row.push_back(fixed(summaries[static_cast<std::size_t>(c)][static_cast<std::size_t>(d)].min, 2));
+      row.push_back(
+          fixed(summaries[static_cast<std::size_t>(c)][static_cast<std::size_t>(d)].median, 2));
+      row.push_back(
+          fixed(summaries[static_cast<std::size_t>(c)][static_cast<std::size_t>(d)].min, 2));
     }
     if (ratio) {
-      row.push_back(ratioText(summaries[static_cast<std::size_t>(reactive)][static_cast<std::size_t>(d)].median,
-                              summaries[static_cast<std::size_t>(no_reactive)][static_cast<std::size_t>(d)].median));
+      row.push_back(ratioText(
+          summaries[static_cast<std::size_t>(reactive)][static_cast<std::size_t>(d)].median,
+          summaries[static_cast<std::size_t>(no_reactive)][static_cast<std::size_t>(d)].median));
     }
     rows.push_back(std::move(row));
   }
@@ -652,7 +643,8 @@ std::string envelopeMarkdown(const EnvelopeResult& result, bool plots_rendered) 
   if (plots_rendered) {
     md.image("threshold impulse per direction (median and min over the phases)", "polar.png");
     for (const EngineConfiguration& c : o.configurations) {
-      md.image(c.name + ": threshold impulse per direction and phase", "heatmap_" + c.name + ".png");
+      md.image(c.name + ": threshold impulse per direction and phase",
+               "heatmap_" + c.name + ".png");
     }
   } else {
     md.paragraph(
@@ -692,7 +684,8 @@ std::string envelopeMarkdown(const EnvelopeResult& result, bool plots_rendered) 
               "monotone", "survived ranges above a fall"},
              scan_rows);
   }
-  md.paragraph("Every cell: [envelope.csv](envelope.csv); the summary: [envelope.json](envelope.json).");
+  md.paragraph(
+      "Every cell: [envelope.csv](envelope.csv); the summary: [envelope.json](envelope.json).");
   return md.text();
 }
 
@@ -717,7 +710,8 @@ std::pair<std::string, std::string> polarPlot(const EnvelopeResult& result) {
         const DirectionSummary& s = summaries[d % summaries.size()];
         const double v = which ? s.min : s.median;
         largest = std::max(largest, v);
-        data += formatExact(d == summaries.size() ? 360.0 : s.azimuth_deg) + " " + formatExact(v) + "\n";
+        data += formatExact(d == summaries.size() ? 360.0 : s.azimuth_deg) + " " + formatExact(v) +
+                "\n";
       }
       plot += std::string(index ? ", \\\n     ''" : " 'polar.dat'") + " index " +
               std::to_string(index) + " using 1:2 with linespoints linewidth 2 pointtype 7 " +
@@ -731,8 +725,8 @@ std::pair<std::string, std::string> polarPlot(const EnvelopeResult& result) {
   std::string s;
   s += "# Written by rstep: draws polar.png from polar.dat. To redraw, run gnuplot on this file.\n";
   s += "set terminal pngcairo size 900,950 noenhanced font 'Sans,12'\nset output 'polar.png'\n";
-  s += "set title " + gnuplotQuote("Threshold impulse [N s] by push direction (" + result.plant + ")") +
-       "\n";
+  s += "set title " +
+       gnuplotQuote("Threshold impulse [N s] by push direction (" + result.plant + ")") + "\n";
   s += "set label 'azimuth of the force [deg]: 0 = pushed forwards, 90 = to the left, 180 = "
        "from the front' at screen 0.5, 0.02 center\n";
   s += "set polar\nset angles degrees\nset theta top ccw\nset size square\nunset border\n";
@@ -774,16 +768,17 @@ std::pair<std::string, std::string> heatMap(const EnvelopeResult& result, int co
   s += "set ytics 0," + formatExact(dy) + "\nset cbrange [0:" + formatExact(o.impulse_max) +
        "]\nset cblabel 'threshold [N s]'\nset palette defined (0 '#b2182b', 0.5 '#fddbc7', 1 "
        "'#2166ac')\n";
-  s += "plot '" + stem + ".dat' using 1:2:3 with image notitle, '' using 1:2:(sprintf('%.2f', "
+  s += "plot '" + stem +
+       ".dat' using 1:2:3 with image notitle, '' using 1:2:(sprintf('%.2f', "
        "$3)) with labels font ',8' notitle\n";
   return {s, data};
 }
 
 }  // namespace
 
-Expected<EnvelopeOutputs> writeEnvelopeOutputs(const EnvelopeResult& result,
-                                               const std::filesystem::path& dir,
-                                               const std::optional<std::filesystem::path>& gnuplot) {
+Expected<EnvelopeOutputs> writeEnvelopeOutputs(
+    const EnvelopeResult& result, const std::filesystem::path& dir,
+    const std::optional<std::filesystem::path>& gnuplot) {
   if (auto e = createOutputDirectory(dir)) return *e;
   EnvelopeOutputs outputs;
   outputs.plots_rendered = gnuplot.has_value();
@@ -808,8 +803,8 @@ Expected<EnvelopeOutputs> writeEnvelopeOutputs(const EnvelopeResult& result,
       return *e;
     }
   }
-  if (auto e = writeTextFile(dir / "envelope.md",
-                             envelopeMarkdown(result, outputs.plots_rendered))) {
+  if (auto e =
+          writeTextFile(dir / "envelope.md", envelopeMarkdown(result, outputs.plots_rendered))) {
     return *e;
   }
   outputs.files.push_back(dir / "envelope.md");

@@ -1,8 +1,6 @@
 // The push-recovery envelope on the MuJoCo Nao (mujoco_envelope.hpp).
 #include "rstep/experiments/mujoco_envelope.hpp"
 
-#include <cmath>
-#include <numbers>
 #include <utility>
 
 namespace rstep::experiments {
@@ -16,7 +14,6 @@ EnvelopePlant mujocoEnvelopePlant(const RobotDescription& description,
   plant.step_duration = parameters.walking.step_duration;
   plant.walk = [description, parameters,
                 base](const EnvelopeWalk& w) -> Expected<EnvelopeWalkOutcome> {
-    constexpr double kDeg = std::numbers::pi / 180.0;
     MujocoWalkOptions options = base;
     options.duration = w.duration;
     options.reactive = base.reactive && w.configuration.reactive;
@@ -30,9 +27,7 @@ EnvelopePlant mujocoEnvelopePlant(const RobotDescription& description,
       mujoco::Push push;
       push.start = w.push_time;
       push.duration = w.push_duration;
-      push.force_world = (w.impulse / w.push_duration) *
-                         Eigen::Vector3d(std::cos(w.azimuth_deg * kDeg),
-                                         std::sin(w.azimuth_deg * kDeg), 0.0);
+      push.force_world << w.force(), 0.0;
       options.pushes.push_back(push);
     }
     auto walked = runMujocoWalk(description, parameters, options);

@@ -14,6 +14,7 @@
 
 #include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
+#include "rstep/experiments/seed.hpp"
 #include "rstep/experiments/trial_statistics.hpp"
 
 namespace rstep::experiments {
@@ -36,27 +37,12 @@ std::optional<Error> checkRange(const std::string& name, double value, double lo
   return std::nullopt;
 }
 
-// SplitMix64 (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
-std::uint64_t splitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-// The seed of trial `index`: a function of (seed, index) only.
-std::uint64_t trialSeed(std::uint64_t seed, int index) {
-  return splitMix64(splitMix64(seed) ^ static_cast<std::uint64_t>(index));
-}
-
 // A uniform number in [0, 1) from 53 bits of the trial's generator (portable, unlike
 // std::uniform_real_distribution).
 double uniform01(std::uint64_t seed) {
   std::mt19937_64 generator(seed);
   return static_cast<double>(generator() >> 11) * 0x1.0p-53;
 }
-
-std::string csvNumber(double value) { return std::isfinite(value) ? formatExact(value) : ""; }
 
 std::string percent(double rate) {
   char buffer[32];
@@ -71,18 +57,42 @@ std::string trialRecord(const TrialResult& t) {
   const MujocoWalkSummary& m = t.summary;
   const auto x = [](double v) { return exactText(v); };
   const auto i = [](long long v) { return std::to_string(v); };
-  return joinFields({i(t.index), i(t.configuration), std::to_string(t.seed), x(t.draw),
-                     x(t.disturbance_time), x(t.hit_time), x(t.impulse), x(t.momentum_at_hit),
-                     x(t.azimuth_deg), x(t.beam_x), x(t.beam_y), i(w.fell), x(w.fall_time),
-                     w.fall_reason, x(w.duration), i(w.steps), i(w.modified_steps),
-                     x(w.max_zmp_error), x(w.max_com_error), x(w.average_speed.x()),
-                     x(w.average_speed.y()), x(w.average_speed.z()), i(w.ik_clamped_frames),
-                     i(w.nonfinite_frames), m.fall_body, x(m.max_tilt),
-                     x(m.applied_impulse_world.x()), x(m.applied_impulse_world.y()),
-                     x(m.applied_impulse_world.z()), joinFields(m.pushes, '\x1d'),
-                     i(m.pendulum.released), i(m.pendulum.hit_time.has_value()),
-                     x(m.pendulum.hit_time.value_or(0)), x(m.pendulum.momentum_at_hit),
-                     x(m.pendulum.impulse_on_robot), i(m.video_frames)});
+  return joinFields({i(t.index),
+                     i(t.configuration),
+                     std::to_string(t.seed),
+                     x(t.draw),
+                     x(t.disturbance_time),
+                     x(t.hit_time),
+                     x(t.impulse),
+                     x(t.momentum_at_hit),
+                     x(t.azimuth_deg),
+                     x(t.beam_x),
+                     x(t.beam_y),
+                     i(w.fell),
+                     x(w.fall_time),
+                     w.fall_reason,
+                     x(w.duration),
+                     i(w.steps),
+                     i(w.modified_steps),
+                     x(w.max_zmp_error),
+                     x(w.max_com_error),
+                     x(w.average_speed.x()),
+                     x(w.average_speed.y()),
+                     x(w.average_speed.z()),
+                     i(w.ik_clamped_frames),
+                     i(w.nonfinite_frames),
+                     m.fall_body,
+                     x(m.max_tilt),
+                     x(m.applied_impulse_world.x()),
+                     x(m.applied_impulse_world.y()),
+                     x(m.applied_impulse_world.z()),
+                     joinFields(m.pushes, '\x1d'),
+                     i(m.pendulum.released),
+                     i(m.pendulum.hit_time.has_value()),
+                     x(m.pendulum.hit_time.value_or(0)),
+                     x(m.pendulum.momentum_at_hit),
+                     x(m.pendulum.impulse_on_robot),
+                     i(m.video_frames)});
 }
 
 std::optional<TrialResult> trialFromRecord(const std::string& record) {
@@ -200,7 +210,7 @@ MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, d
   const std::vector<TrialConfiguration> configurations = trialConfigurations(o.experiment);
   const TrialConfiguration& c =
       configurations[static_cast<std::size_t>(index) % configurations.size()];
-  const std::uint64_t seed = trialSeed(o.seed, index);
+  const std::uint64_t seed = derivedSeed(o.seed, static_cast<std::uint64_t>(index));
   const double u = uniform01(seed);
   if (draw != nullptr) *draw = u;
   const double window = o.window.value_or(0.5);
@@ -399,7 +409,8 @@ Expected<TrialExperimentResult> runTrialExperiment(const RobotDescription& descr
   for (int i = video ? n : 0; i < total; ++i) {
     if (owner(i) == ProcessGroup::rank()) mine.push_back(i);
   }
-  local_total = static_cast<int>(mine.size()) + (video && ProcessGroup::isRoot() ? std::min(n, total) : 0);
+  local_total =
+      static_cast<int>(mine.size()) + (video && ProcessGroup::isRoot() ? std::min(n, total) : 0);
   std::atomic<std::size_t> next{0};
   const auto worker = [&] {
     for (std::size_t k = next++; k < mine.size() && !failed; k = next++) run(mine[k], false);

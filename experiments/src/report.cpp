@@ -118,6 +118,8 @@ std::optional<Error> writeCsv(const fs::path& path, std::span<const Column> colu
 // ---------------------------------------------------------------------------------------------
 // JSON
 
+std::string csvNumber(double value) { return std::isfinite(value) ? formatExact(value) : ""; }
+
 std::string jsonNumber(double value) { return std::isfinite(value) ? formatExact(value) : "null"; }
 
 std::string jsonString(std::string_view text) {

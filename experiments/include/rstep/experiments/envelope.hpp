@@ -34,8 +34,8 @@ namespace rstep::experiments {
 /// The result of a threshold search on the impulse grid {i * step, i = 0..n}, step = max / n,
 /// n = ceil(impulse_max / resolution).
 struct ThresholdSearch {
-  double threshold = 0;  ///< the largest impulse found survived [N s] (0: none above 0)
-  double step = 0;       ///< the grid step [N s], <= the resolution
+  double threshold = 0;   ///< the largest impulse found survived [N s] (0: none above 0)
+  double step = 0;        ///< the grid step [N s], <= the resolution
   bool censored = false;  ///< impulse_max itself was survived: the threshold is >= impulse_max
   int walks = 0;          ///< survival tests run
 };
@@ -57,14 +57,17 @@ int impulseGridSize(double impulse_max, double resolution);
 /// One walk of the campaign: a configuration, at most one force pulse, a duration.
 struct EnvelopeWalk {
   EngineConfiguration configuration;
-  bool pushed = false;      ///< false: the undisturbed walk
-  double push_time = 0;     ///< start of the pulse [s]
-  double azimuth_deg = 0;   ///< direction of the force, atan2(Fy, Fx) (0: pushed forwards)
-  double impulse = 0;       ///< |F| * duration [N s]
+  bool pushed = false;     ///< false: the undisturbed walk
+  double push_time = 0;    ///< start of the pulse [s]
+  double azimuth_deg = 0;  ///< direction of the force, atan2(Fy, Fx) (0: pushed forwards)
+  double impulse = 0;      ///< |F| * duration [N s]
   double push_duration = 0.1;
-  double duration = 0;      ///< simulated time [s]
-  std::uint64_t seed = 1;   ///< the plant's noise
-  bool footsteps = false;   ///< return the landings (for the gait phase)
+  double duration = 0;     ///< simulated time [s]
+  std::uint64_t seed = 1;  ///< the plant's noise
+  bool footsteps = false;  ///< return the landings (for the gait phase)
+
+  /// The pulse's force, world frame (x, y) [N]: impulse / push_duration towards azimuth_deg.
+  [[nodiscard]] Eigen::Vector2d force() const;
 };
 
 struct EnvelopeWalkOutcome {
@@ -92,17 +95,17 @@ EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
 
 /// docs/experiments.md ("Envelope") has the table; the flags are named in the comments.
 struct EnvelopeOptions {
-  Eigen::Vector3d speed{0.1, 0.0, 0.0};  ///< --speed, the walk request (for the outputs)
+  Eigen::Vector3d speed{0.1, 0.0, 0.0};             ///< --speed, the walk request (for the outputs)
   std::vector<EngineConfiguration> configurations;  ///< --configurations; empty: the default
-  int directions = 8;                    ///< --directions, [1, 360], evenly from azimuth 0
-  int phases = 10;                       ///< --phases, [1, 1000], evenly over one stride
-  double time = 4.0;                     ///< --time: the first push start [s], [0, 3600]
-  double push_duration = 0.1;            ///< --push-duration [s], (0, 10]
-  double impulse_max = 6.0;              ///< --impulse-max [N s], (0, 100]
-  double resolution = 0.05;              ///< --resolution [N s], (0, impulse_max]
-  double settle = 3.0;                   ///< --settle: walked after the pulse ends [s], (0, 600]
-  std::uint64_t seed = 1;                ///< --seed: of every cell's noise
-  int jobs = 1;                          ///< --jobs: threads per process, [1, 64]
+  int directions = 8;          ///< --directions, [1, 360], evenly from azimuth 0
+  int phases = 10;             ///< --phases, [1, 1000], evenly over one stride
+  double time = 4.0;           ///< --time: the first push start [s], [0, 3600]
+  double push_duration = 0.1;  ///< --push-duration [s], (0, 10]
+  double impulse_max = 6.0;    ///< --impulse-max [N s], (0, 100]
+  double resolution = 0.05;    ///< --resolution [N s], (0, impulse_max]
+  double settle = 3.0;         ///< --settle: walked after the pulse ends [s], (0, 600]
+  std::uint64_t seed = 1;      ///< --seed: of every cell's noise
+  int jobs = 1;                ///< --jobs: threads per process, [1, 64]
   /// --scan: cells per configuration re-checked by a dense scan of the whole impulse grid (to
   /// measure how often survival is not monotone in the impulse), [0, cells].
   int scan_cells = 0;
@@ -121,20 +124,20 @@ struct EnvelopeCell {
   int direction = 0;
   int phase = 0;
   double azimuth_deg = 0;
-  double push_time = 0;          ///< [s]
-  Side support = Side::kLeft;    ///< the support foot at the push (undisturbed walk)
-  bool single_support = false;   ///< single (true) or double support at the push
-  double step_fraction = 0;      ///< how far into the step (touch-down to touch-down), [0, 1)
+  double push_time = 0;         ///< [s]
+  Side support = Side::kLeft;   ///< the support foot at the push (undisturbed walk)
+  bool single_support = false;  ///< single (true) or double support at the push
+  double step_fraction = 0;     ///< how far into the step (touch-down to touch-down), [0, 1)
   ThresholdSearch search;
   std::uint64_t seed = 0;
 };
 
 /// A dense scan of one cell: survival at every impulse of the grid.
 struct EnvelopeScan {
-  int cell = 0;               ///< into the cells
+  int cell = 0;  ///< into the cells
   std::vector<double> impulses;
   std::vector<bool> fell;
-  [[nodiscard]] bool monotone() const;  ///< no survived impulse above a fallen one
+  [[nodiscard]] bool monotone() const;     ///< no survived impulse above a fallen one
   [[nodiscard]] double firstFall() const;  ///< the lowest fallen impulse; NaN: none
 };
 
@@ -153,10 +156,10 @@ struct EnvelopeResult {
 
 /// After every finished item (undisturbed walk, cell or scan) of this process.
 struct EnvelopeProgressState {
-  int done = 0;                ///< items finished on this process
-  int total = 0;               ///< items of this process
-  long long walks = 0;         ///< walks run so far on this process
-  long long walks_bound = 0;   ///< at most this many walks on this process (for an estimate)
+  int done = 0;               ///< items finished on this process
+  int total = 0;              ///< items of this process
+  long long walks = 0;        ///< walks run so far on this process
+  long long walks_bound = 0;  ///< at most this many walks on this process (for an estimate)
 };
 using EnvelopeProgress = std::function<void(const EnvelopeProgressState&)>;
 

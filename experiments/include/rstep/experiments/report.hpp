@@ -48,6 +48,9 @@ struct Column {
 /// values in formatExact. Refuses columns of different lengths or names that need quoting.
 Expected<std::string> csvText(std::span<const Column> columns);
 
+/// A CSV field: formatExact, or empty for NaN and infinities.
+std::string csvNumber(double value);
+
 /// csvText, written to `path` with writeTextFile.
 std::optional<Error> writeCsv(const std::filesystem::path& path, std::span<const Column> columns);
 
