@@ -112,6 +112,12 @@ TEST(EnvelopeOptions, ConfigurationsAreParsedByName) {
   auto blind = ex::parseConfigurations("no_observer", "--configurations");
   ASSERT_TRUE(blind);
   EXPECT_FALSE((*blind)[0].observer);
+  auto capture = ex::parseConfigurations("capture_point,no_reactive", "--configurations");
+  ASSERT_TRUE(capture);
+  EXPECT_EQ((*capture)[0].adjustment, rstep::StepAdjustment::kCapturePoint);
+  EXPECT_EQ(ex::configured(rstep::EngineParameters{}, (*capture)[0]).step_adjustment,
+            rstep::StepAdjustment::kCapturePoint);
+  EXPECT_FALSE(ex::configured(rstep::EngineParameters{}, (*capture)[1]).modifier.enabled);
   for (const char* bad : {"", "reactive,mpc", "reactive,reactive", "reactive,"}) {
     auto e = ex::parseConfigurations(bad, "--configurations");
     ASSERT_FALSE(e) << bad;

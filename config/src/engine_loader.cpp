@@ -136,6 +136,8 @@ EngineParameters readEngine(MapReader root) {
     m.set("saturate_observed_zmp", p.saturate_observed_zmp);
     const int windup = m.choice("anti_windup", {"none", "held_error", "freeze"});
     if (windup >= 0) p.anti_windup = static_cast<AntiWindup>(windup);
+    const int adjustment = m.choice("step_adjustment", {"algorithm1", "capture_point"});
+    if (adjustment >= 0) p.step_adjustment = static_cast<StepAdjustment>(adjustment);
     m.set("com_iterations", "passes", p.com_iterations);
     m.set("torso_pitch", "rad", p.torso_pitch);
     m.set("horizon_margin", "frames", p.horizon_margin);

@@ -90,6 +90,11 @@ std::optional<Error> validate(const EngineParameters& p) {
     return Error{"engine.anti_windup", std::to_string(static_cast<int>(p.anti_windup)),
                  "must be none, held_error or freeze"};
   }
+  if (p.step_adjustment != StepAdjustment::kAlgorithm1 &&
+      p.step_adjustment != StepAdjustment::kCapturePoint) {
+    return Error{"engine.step_adjustment", std::to_string(static_cast<int>(p.step_adjustment)),
+                 "must be algorithm1 or capture_point"};
+  }
   if (p.com_iterations < 1 || p.com_iterations > 10) {
     return rangeError("engine.com_iterations", p.com_iterations, "must be in 1..10");
   }
@@ -178,7 +183,15 @@ struct WalkingEngine::Impl {
   [[nodiscard]] bool ikVeto(const Footstep& landing, const Footstep& support, int axis,
                             double amount) const noexcept;
   void setVetoes(int count, const std::array<AxisMeasurement, 2>* measurement) noexcept;
-  void applyDecision() noexcept;
+  /// Moves the plan (clamped to its limits) by the decided amounts, keeps the buffer equal to
+  /// it, and publishes the modifications.
+  void applyDecision(const Decision& decision) noexcept;
+  /// StepAdjustment::kCapturePoint: this frame's move of the next landing.
+  void adjustToCapturePoint(int count) noexcept;
+  /// Algorithm 1 decides this frame's modifications (reactive stepping by the paper's rule).
+  [[nodiscard]] bool algorithm1() const noexcept {
+    return parameters.modifier.enabled && parameters.step_adjustment == StepAdjustment::kAlgorithm1;
+  }
   void countModified(std::int64_t id, int axis, double amount) noexcept;
 };
 
@@ -243,7 +256,7 @@ const JointCommand& WalkingEngine::step(const WalkRequest& request,
 void WalkingEngine::setReactiveStepping(bool enabled) noexcept {
   if (impl_) {
     impl_->parameters.modifier.enabled = enabled;
-    impl_->controller.modifier().setEnabled(enabled);
+    impl_->controller.modifier().setEnabled(impl_->algorithm1());
   }
 }
 
@@ -284,7 +297,7 @@ void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
   modified_next = 0;
   orientation.reset();
   sensors.reset();
-  controller.modifier().setEnabled(p.modifier.enabled);
+  controller.modifier().setEnabled(algorithm1());
 
   plan.reset(centre, 0);
   WalkRequest stand;
@@ -494,10 +507,40 @@ void WalkingEngine::Impl::countModified(std::int64_t id, int axis, double amount
   }
 }
 
-void WalkingEngine::Impl::applyDecision() noexcept {
-  const Decision& decision = controller_frame.decision;
-  signals.modification_count = 0;
-  last_amount.setZero();
+void WalkingEngine::Impl::adjustToCapturePoint(int count) noexcept {
+  // The observer's correction of this frame, e = L (y - Cm xh) (8), is the estimated
+  // disturbance of the state; its part of the divergent component, e_c + e_c' / omega, grows
+  // by exp(omega t) until the next touch-down t0 frames later, and so does the capture point:
+  // the landing (and every later step) moves by (e_c + e_c' / omega) exp(omega t0 dt). The
+  // frames' moves add up to the capture point's displacement by the disturbance since the step
+  // began. Unlike Theorem 1's Ge(t0) e it ignores what the controller itself will do about the
+  // error (the literature's rule for a robot that keeps its ZMP in place).
+  if (count <= 0) return;
+  const PlannedStep& next = planned[0];
+  const std::int64_t t0 = next.begin_frame - controller_frame.axes[0].frame;
+  // Only the landing that ends the current step, and not in its last frame (as Algorithm 1).
+  if (t0 < 2 || t0 > parameters.walking.stepFrames()) return;
+  const int i = plan.indexOf(next.id);
+  if (i <= 0) return;
+  const PreviewParameters& pp = parameters.preview;
+  const double omega = std::sqrt(pp.g / pp.zc);
+  const double grow = std::exp(omega * static_cast<double>(t0) * pp.dt);
+  Decision decision;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d& e = controller_frame.axes[static_cast<std::size_t>(axis)].error;
+    const double amount = (e(0) + e(1) / omega) * grow;
+    if (!std::isfinite(amount) || std::abs(amount) <= parameters.modifier.dead_band) continue;
+    if (parameters.ik_veto && ikVeto(plan.step(i), plan.step(i - 1), axis, amount)) continue;
+    Modification& m = decision.items[static_cast<std::size_t>(decision.count++)];
+    m = Modification{next.id, 0, axis, static_cast<int>(t0), next.begin_frame, amount};
+    // The reference from the landing on, as the controller does for Algorithm 1 (Theorem 1's
+    // premise: the buffer equals the plan).
+    controller.axis(axis).reference().add(m.from_frame, m.amount);
+  }
+  applyDecision(decision);
+}
+
+void WalkingEngine::Impl::applyDecision(const Decision& decision) noexcept {
   for (int i = 0; i < decision.count; ++i) {
     const Modification& m = decision.items[static_cast<std::size_t>(i)];
     const ModificationResult result = plan.applyModification(m.step_id, m.axis, m.amount);
@@ -591,11 +634,16 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
 
   // 4. Algorithm 1's inputs with vetoes, 5. controller and observer, modifications.
   const int count = plan.plannedSteps(planned, last_amount);
-  if (p.modifier.enabled) setVetoes(count, use_measurement ? &measurement : nullptr);
+  if (algorithm1()) setVetoes(count, use_measurement ? &measurement : nullptr);
   controller.step(use_measurement ? &measurement : nullptr,
                   std::span<const PlannedStep>(planned.data(), static_cast<std::size_t>(count)),
                   controller_frame);
-  applyDecision();
+  signals.modification_count = 0;
+  last_amount.setZero();
+  applyDecision(controller_frame.decision);
+  if (p.modifier.enabled && p.step_adjustment == StepAdjustment::kCapturePoint && use_measurement) {
+    adjustToCapturePoint(count);
+  }
 
   // The command is for frame k + 1.
   const std::int64_t next = k + 1;

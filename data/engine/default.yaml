@@ -85,6 +85,7 @@ engine:
   ik_veto: true
   saturate_observed_zmp: true
   anti_windup: freeze     # none | held_error | freeze: the integral while the ZMP is held
+  step_adjustment: algorithm1  # algorithm1 (the paper) | capture_point (the baseline)
   com_iterations: 1
   torso_pitch: 0.0        # rad
   horizon_margin: 10      # frames

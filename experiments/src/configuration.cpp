@@ -6,7 +6,21 @@
 namespace rstep::experiments {
 
 std::vector<EngineConfiguration> knownConfigurations() {
-  return {{"reactive", true, true}, {"no_reactive", false, true}, {"no_observer", true, false}};
+  return {{"reactive", true, true},
+          {"no_reactive", false, true},
+          {"no_observer", true, false},
+          {"capture_point", true, true, StepAdjustment::kCapturePoint}};
+}
+
+EngineParameters configured(const EngineParameters& parameters,
+                            const EngineConfiguration& configuration) {
+  EngineParameters p = parameters;
+  p.modifier.enabled = p.modifier.enabled && configuration.reactive;
+  p.observer_feedback = p.observer_feedback && configuration.observer;
+  if (configuration.adjustment != StepAdjustment::kAlgorithm1) {
+    p.step_adjustment = configuration.adjustment;
+  }
+  return p;
 }
 
 Expected<std::vector<EngineConfiguration>> parseConfigurations(const std::string& list,

@@ -112,7 +112,7 @@ EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
       push.value = w.force();
       options.pushes.push_back(push);
     }
-    auto walked = runLipmWalk(description, parameters, options);
+    auto walked = runLipmWalk(description, configured(parameters, w.configuration), options);
     if (!walked) return walked.error();
     EnvelopeWalkOutcome outcome;
     outcome.fell = walked->summary.fell;
@@ -545,77 +545,76 @@ std::string envelopeJson(const EnvelopeResult& result) {
 
 void addEnvelopeTable(MarkdownReport& md, const EnvelopeResult& result) {
   const EnvelopeOptions& o = result.options;
-  const int nc = static_cast<int>(o.configurations.size());
-  int reactive = -1, no_reactive = -1;
-  for (int c = 0; c < nc; ++c) {
-    if (o.configurations[static_cast<std::size_t>(c)].name == "reactive") reactive = c;
-    if (o.configurations[static_cast<std::size_t>(c)].name == "no_reactive") no_reactive = c;
+  const auto nc = o.configurations.size();
+  // Every configuration's ratio to no_reactive (the engine without step adjustment), if run.
+  std::optional<std::size_t> base;
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (o.configurations[c].name == "no_reactive") base = c;
   }
-  const bool ratio = reactive >= 0 && no_reactive >= 0;
+  std::vector<std::size_t> compared;
+  for (std::size_t c = 0; c < nc && base; ++c) {
+    if (c != *base) compared.push_back(c);
+  }
   std::vector<std::vector<DirectionSummary>> summaries;
-  for (int c = 0; c < nc; ++c) summaries.push_back(directionSummaries(result, c));
+  for (std::size_t c = 0; c < nc; ++c)
+    summaries.push_back(directionSummaries(result, static_cast<int>(c)));
   std::vector<std::string> header{"azimuth [deg]"};
   for (const EngineConfiguration& c : o.configurations) {
     header.push_back(c.name + " median [N s]");
     header.push_back(c.name + " min [N s]");
   }
-  if (ratio) header.push_back("median ratio reactive / no_reactive");
-  std::vector<std::vector<std::string>> rows;
+  for (std::size_t c : compared) {
+    header.push_back("median ratio " + o.configurations[c].name + " / no_reactive");
+  }
   const auto ratioText = [](double a, double b) { return b > 0 ? fixed(a / b, 2) : "-"; };
-  for (int d = 0; d < o.directions; ++d) {
-    std::vector<std::string> row{fixed(360.0 * d / o.directions, 1)};
-    for (int c = 0; c < nc; ++c) {
-      row.push_back(
-          fixed(summaries[static_cast<std::size_t>(c)][static_cast<std::size_t>(d)].median, 2));
-      row.push_back(
-          fixed(summaries[static_cast<std::size_t>(c)][static_cast<std::size_t>(d)].min, 2));
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t d = 0; d < static_cast<std::size_t>(o.directions); ++d) {
+    std::vector<std::string> row{fixed(summaries[0][d].azimuth_deg, 1)};
+    for (std::size_t c = 0; c < nc; ++c) {
+      row.push_back(fixed(summaries[c][d].median, 2));
+      row.push_back(fixed(summaries[c][d].min, 2));
     }
-    if (ratio) {
-      row.push_back(ratioText(
-          summaries[static_cast<std::size_t>(reactive)][static_cast<std::size_t>(d)].median,
-          summaries[static_cast<std::size_t>(no_reactive)][static_cast<std::size_t>(d)].median));
+    for (std::size_t c : compared) {
+      row.push_back(ratioText(summaries[c][d].median, summaries[*base][d].median));
     }
     rows.push_back(std::move(row));
   }
   // Over every cell of the configuration.
   std::vector<std::string> all{"all"};
   std::vector<double> medians;
-  for (int c = 0; c < nc; ++c) {
+  for (std::size_t c = 0; c < nc; ++c) {
     std::vector<double> values;
     for (const EnvelopeCell& cell : result.cells) {
-      if (cell.configuration == c) values.push_back(cell.search.threshold);
+      if (cell.configuration == static_cast<int>(c)) values.push_back(cell.search.threshold);
     }
     medians.push_back(median(values));
     all.push_back(fixed(medians.back(), 2));
     all.push_back(fixed(*std::min_element(values.begin(), values.end()), 2));
   }
-  if (ratio) {
-    all.push_back(ratioText(medians[static_cast<std::size_t>(reactive)],
-                            medians[static_cast<std::size_t>(no_reactive)]));
-  }
+  for (std::size_t c : compared) all.push_back(ratioText(medians[c], medians[*base]));
   rows.push_back(std::move(all));
   md.table(header, rows);
-  for (int c = 0; c < nc; ++c) {
-    if (result.baseline_fell[static_cast<std::size_t>(c)]) {
-      md.paragraph("Warning: the undisturbed walk of " +
-                   o.configurations[static_cast<std::size_t>(c)].name +
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (result.baseline_fell[c]) {
+      md.paragraph("Warning: the undisturbed walk of " + o.configurations[c].name +
                    " fell: its thresholds say nothing about pushes.");
     }
   }
-  if (ratio) {
+  for (std::size_t c : compared) {
     int better = 0, worse = 0, same = 0;
     for (int d = 0; d < o.directions; ++d) {
       for (int p = 0; p < o.phases; ++p) {
-        const double a = result.cell(reactive, d, p).search.threshold;
-        const double b = result.cell(no_reactive, d, p).search.threshold;
-        const double tie = 0.5 * (result.cell(reactive, d, p).search.step);
-        (a > b + tie ? better : (a < b - tie ? worse : same))++;
+        const ThresholdSearch& a = result.cell(static_cast<int>(c), d, p).search;
+        const double b = result.cell(static_cast<int>(*base), d, p).search.threshold;
+        const double tie = 0.5 * a.step;
+        (a.threshold > b + tie ? better : (a.threshold < b - tie ? worse : same))++;
       }
     }
-    md.paragraph("Cell by cell (same direction and phase): reactive survives a larger impulse in " +
-                 std::to_string(better) + ", a smaller one in " + std::to_string(worse) +
-                 ", the same in " + std::to_string(same) + " of " +
-                 std::to_string(o.directions * o.phases) + " cells.");
+    md.paragraph(
+        "Cell by cell against no_reactive (same direction and phase): " + o.configurations[c].name +
+        " survives a larger impulse in " + std::to_string(better) + ", a smaller one in " +
+        std::to_string(worse) + ", the same in " + std::to_string(same) + " of " +
+        std::to_string(o.directions * o.phases) + " cells.");
   }
 }
 

@@ -30,7 +30,7 @@ EnvelopePlant mujocoEnvelopePlant(const RobotDescription& description,
       push.force_world << w.force(), 0.0;
       options.pushes.push_back(push);
     }
-    auto walked = runMujocoWalk(description, parameters, options);
+    auto walked = runMujocoWalk(description, configured(parameters, w.configuration), options);
     if (!walked) return walked.error();
     EnvelopeWalkOutcome outcome;
     outcome.fell = walked->summary.walk.fell;

@@ -88,6 +88,13 @@ TEST(EngineLoader, EmptyOrPartialFilesKeepTheDefaults) {
     ASSERT_TRUE(windup) << windup.error().message();
     EXPECT_EQ(windup->anti_windup, mode) << text;
   }
+  for (const auto& [text, mode] : {std::pair{"algorithm1", StepAdjustment::kAlgorithm1},
+                                   {"capture_point", StepAdjustment::kCapturePoint}}) {
+    auto adjustment =
+        config::parseEngineParameters(std::string("engine:\n  step_adjustment: ") + text);
+    ASSERT_TRUE(adjustment) << adjustment.error().message();
+    EXPECT_EQ(adjustment->step_adjustment, mode) << text;
+  }
   auto fall = config::parseEngineParameters("fall:\n  enabled: false\n  max_tilt: 0.6\n");
   ASSERT_TRUE(fall) << fall.error().message();
   EXPECT_FALSE(fall->fall.enabled);

@@ -145,6 +145,56 @@ INSTANTIATE_TEST_SUITE_P(
                       PushCase{"delay_3_right_2_0Ns", 3.2, {0.0, -20.0}, AntiWindup::kFreeze, 3}),
     [](const ::testing::TestParamInfo<PushCase>& c) { return std::string(c.param.name); });
 
+TEST(WalkingEngine, TheCapturePointBaselineCatchesAPushFromTheFrontThatAlgorithm1DoesNot) {
+  // 2.6 N s from the front 0.15 and 0.2 s into the right foot's step (the envelope's cells at
+  // 4.15 and 4.2 s: thresholds 2.05 N s without stepping, 2.2 and 2.4 with Algorithm 1, 3.15
+  // and 3.65 with the capture-point rule, docs/engine.md).
+  for (const double time : {4.15, 4.2}) {
+    WalkOptions options;
+    options.duration = 7.6;
+    options.pushes = {sim::Push{sim::PushKind::kForce, time, {-26.0, 0.0}, 0.1}};
+    EngineParameters parameters;
+    auto paper = experiments::runLipmWalk(test::naoV5(), parameters, options);
+    parameters.step_adjustment = StepAdjustment::kCapturePoint;
+    auto capture = experiments::runLipmWalk(test::naoV5(), parameters, options);
+    options.reactive = false;
+    auto without = experiments::runLipmWalk(test::naoV5(), parameters, options);
+    ASSERT_TRUE(paper && capture && without);
+    EXPECT_TRUE(without->summary.fell) << time;
+    EXPECT_TRUE(paper->summary.fell) << time;
+    EXPECT_FALSE(capture->summary.fell) << time << ": fell at " << capture->summary.fall_time;
+    EXPECT_GE(capture->summary.modified_steps, 1);
+    EXPECT_EQ(without->summary.modified_steps, 0);
+    // Moved back after the push (world x), then walking on.
+    double moved = 0;
+    for (const experiments::WalkRow& row : capture->rows) {
+      if (row.signals.time <= time) continue;
+      for (int i = 0; i < row.signals.modification_count; ++i) {
+        const AppliedModification& m = row.signals.modifications[static_cast<std::size_t>(i)];
+        if (m.decided.axis == 0) moved += m.applied;
+      }
+    }
+    EXPECT_LT(moved, -0.02) << time;
+    EXPECT_NEAR(capture->summary.average_speed.x(), 0.1, 0.03);
+  }
+}
+
+TEST(WalkingEngine, TheCapturePointBaselineLeavesAnUndisturbedWalkAlone) {
+  EngineParameters parameters;
+  parameters.step_adjustment = StepAdjustment::kCapturePoint;
+  for (const Eigen::Vector3d& speed :
+       {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.05, 0), Eigen::Vector3d(0, 0, 0.3)}) {
+    WalkOptions options;
+    options.duration = 10.0;
+    options.speed = speed;
+    auto walk = experiments::runLipmWalk(test::naoV5(), parameters, options);
+    ASSERT_TRUE(walk);
+    EXPECT_FALSE(walk->summary.fell);
+    EXPECT_EQ(walk->summary.modified_steps, 0) << speed.transpose();
+    EXPECT_LT(walk->summary.max_zmp_error, 0.002);
+  }
+}
+
 TEST(WalkingEngine, AntiWindupKeepsTheIntegralWhileTheZmpIsHeldAndCatchesAPush) {
   // 1.5 N s from the front at 3 s, reactive stepping on: with the paper's equations the
   // integral winds up while the ZMP sits at the heels and the robot falls; frozen, it walks on.
@@ -272,6 +322,9 @@ TEST(WalkingEngine, RefusesBadParametersByName) {
   p = EngineParameters{};
   p.anti_windup = static_cast<AntiWindup>(7);
   EXPECT_EQ(message(p), "engine.anti_windup = 7: must be none, held_error or freeze");
+  p = EngineParameters{};
+  p.step_adjustment = static_cast<StepAdjustment>(5);
+  EXPECT_EQ(message(p), "engine.step_adjustment = 5: must be algorithm1 or capture_point");
   p = EngineParameters{};
   p.fall.max_tilt = 2.0;
   EXPECT_EQ(message(p), "fall.max_tilt = 2: must be in (0, pi/2] (rad)");

@@ -57,6 +57,12 @@ void expectNoAllocation(EngineParameters parameters) {
 
 TEST(WalkingEngineAllocation, StepAllocatesNothing) { expectNoAllocation(EngineParameters{}); }
 
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheCapturePointBaseline) {
+  EngineParameters parameters;
+  parameters.step_adjustment = StepAdjustment::kCapturePoint;
+  expectNoAllocation(parameters);
+}
+
 TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheSimulatedNaosParameters) {
   // data/engine/mujoco.yaml: the sole's tilt, residual filters, Algorithm 1's dead band.
   auto loaded = config::loadEngineParameters(RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml");

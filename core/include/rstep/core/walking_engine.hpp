@@ -76,6 +76,18 @@ enum class AntiWindup : std::uint8_t {
   kFreeze,     ///< v does not change in a frame in which the ZMP of that axis is held
 };
 
+/// The rule that moves future steps when reactive stepping is on (modifier.enabled).
+enum class StepAdjustment : std::uint8_t {
+  /// The paper: the next steps move by Theorem 1's amount Ge(t0) e (26), bounded and deferred
+  /// by Algorithm 1 (modifier.*).
+  kAlgorithm1,
+  /// The capture-point baseline of the push-recovery literature (an rstep comparison, not the
+  /// paper's method): each frame the next landing moves by the observer correction's part of
+  /// the divergent component grown to the touch-down, (e_c + e_c'/omega) exp(omega t0 dt),
+  /// clipped to the reachable region (the plan's limits and the IK veto).
+  kCapturePoint,
+};
+
 /// Why the fall guard stopped the engine (EngineSignals::fall).
 enum class FallCause : std::uint8_t {
   kNone,
@@ -126,6 +138,9 @@ struct EngineParameters {
   /// What the integral of the ZMP error (v, eq. 5) does in a frame in which the observer's ZMP
   /// is held at the support polygon's edge (saturate_observed_zmp); docs/engine.md.
   AntiWindup anti_windup = AntiWindup::kFreeze;
+  /// How reactive stepping moves the steps: the paper's Algorithm 1, or the capture-point
+  /// baseline (docs/engine.md).
+  StepAdjustment step_adjustment = StepAdjustment::kAlgorithm1;
   FallParameters fall;  ///< the fall guard
   /// Apply the orientation controller (section V-C). false: feet planned as if upright.
   bool orientation_control = true;

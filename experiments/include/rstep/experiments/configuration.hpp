@@ -6,19 +6,29 @@
 #include <vector>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/walking_engine.hpp"
 
 namespace rstep::experiments {
 
 /// One compared configuration of the engine.
 struct EngineConfiguration {
-  std::string name;      ///< "reactive", "no_reactive", "no_observer"
-  bool reactive = true;  ///< Algorithm 1 on (if the parameters enable it)
+  std::string name;      ///< "reactive", "no_reactive", "no_observer", "capture_point"
+  bool reactive = true;  ///< reactive stepping on (if the parameters enable it)
   bool observer = true;  ///< the observer fed by the sensors (if the parameters enable it)
+  /// The rule reactive stepping moves steps by (engine.step_adjustment).
+  StepAdjustment adjustment = StepAdjustment::kAlgorithm1;
 };
 
-/// Every configuration there is: reactive (the paper's engine), no_reactive (Algorithm 1 off),
-/// no_observer (reactive stepping on, the observer open loop).
+/// Every configuration there is: reactive (the paper's engine), no_reactive (reactive stepping
+/// off), no_observer (reactive stepping on, the observer open loop), capture_point (the
+/// capture-point step adjustment instead of Algorithm 1).
 std::vector<EngineConfiguration> knownConfigurations();
+
+/// The engine parameters of a configuration: reactive stepping and the observer switched off
+/// when it says so (never on when the parameters have them off); its step adjustment where it
+/// names one other than Algorithm 1 (otherwise the parameters' engine.step_adjustment).
+EngineParameters configured(const EngineParameters& parameters,
+                            const EngineConfiguration& configuration);
 
 /// The configurations of a comma-separated list of names ("reactive,no_reactive"), in its
 /// order. Refuses an empty list, unknown names and repeated names, naming `flag`.
