@@ -312,22 +312,29 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 
   // The push-recovery envelope on the LIPM robot with the defaults of the command.
   stage(5, count,
-        "push-recovery envelope on the LIPM robot: 2 configurations x 8 directions x "
-        "10 phases, bisection to 0.05 N s");
+        "push-recovery envelope on the LIPM robot: 3 configurations x 8 directions x 10 "
+        "phases, bisection to 0.05 N s");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);
     ex::EnvelopeOptions options;
     options.jobs = jobs;
+    auto configurations =
+        ex::parseConfigurations("reactive,no_reactive,capture_point", "configurations");
+    if (!configurations) return fail(app, configurations.error(), kExitFailure);
+    options.configurations = *configurations;
     const ex::EnvelopePlant plant =
         ex::lipmEnvelopePlant(*robot, EngineParameters{}, ex::WalkOptions{});
     if (const int code = reportEnvelopeDemo(
             app, md, plant, options, "Push-recovery envelope on the LIPM robot", "envelope-lipm",
-            "`rstep experiment envelope --plant lipm` (the defaults): walking at 0.1 m/s, a "
+            "`rstep experiment envelope --plant lipm --configurations "
+            "reactive,no_reactive,capture_point` (otherwise the defaults): walking at 0.1 m/s, a "
             "force pulse of 0.1 s from 8 directions (0 = pushed forwards, 180 = from the front) "
             "at 10 moments of one stride from 4 s; per cell the largest impulse the robot "
-            "survives (bisection on a grid of 0.05 N s up to 6 N s), with and without reactive "
-            "stepping (docs/experiments.md, \"Envelope\").",
+            "survives (bisection on a grid of 0.05 N s up to 6 N s), with reactive stepping by "
+            "Algorithm 1 (reactive), without (no_reactive), and with the capture-point rule "
+            "instead of Algorithm 1 (capture_point, a baseline: docs/engine.md, \"Step "
+            "adjustment\"; docs/experiments.md, \"Envelope\").",
             dir, gnuplot)) {
       return code;
     }

@@ -253,9 +253,10 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(fs::exists(dir / "gains.json"));
   EXPECT_TRUE(fs::exists(dir / "lipm-builtin" / "summary.json"));
   EXPECT_NE(report.find("gnuplot-nox"), std::string::npos);  // plots skipped, and said so
-  // The LIPM envelope with the command's defaults: 8 directions, both configurations.
+  // The LIPM envelope with the command's defaults and the capture-point baseline.
   EXPECT_TRUE(fs::exists(dir / "envelope-lipm" / "envelope.json"));
-  EXPECT_EQ(lines(readFile(dir / "envelope-lipm" / "envelope.csv")).size(), 1u + 2u * 8u * 10u);
+  EXPECT_EQ(lines(readFile(dir / "envelope-lipm" / "envelope.csv")).size(), 1u + 3u * 8u * 10u);
+  EXPECT_NE(report.find("median ratio capture_point / no_reactive"), std::string::npos);
   EXPECT_NE(report.find("Push-recovery envelope on the LIPM robot"), std::string::npos);
   EXPECT_NE(report.find("median ratio reactive / no_reactive"), std::string::npos);
 #ifdef RSTEP_HAVE_MUJOCO
