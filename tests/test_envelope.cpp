@@ -330,6 +330,23 @@ TEST(CliEnvelope, AThresholdIsSurvivedAndTwoStepsMoreFallTheRobotInRstepWalk) {
   EXPECT_NE(r.err.find("items"), std::string::npos);  // the progress
 }
 
+TEST(CliEnvelope, OneJobAndThreeJobsWriteTheSameFilesOnTheLipmRobot) {
+  const TempDir dir;
+  const std::string common =
+      "experiment envelope --plant lipm --directions 3 --phases 2 --resolution 0.1 --scan 1 "
+      "--configurations reactive,capture_point --out ";
+  for (const char* jobs : {"1", "3"}) {
+    const Outcome r = rstep(common + quote((dir / jobs).string()) + " --jobs " + jobs, kNoGnuplot);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* file : {"envelope.csv", "envelope.json", "envelope.md", "scan.csv", "polar.dat",
+                           "heatmap_capture_point.dat"}) {
+    const std::string one = readFile(dir / "1" / file);
+    EXPECT_FALSE(one.empty()) << file;
+    EXPECT_EQ(one, readFile(dir / "3" / file)) << file;
+  }
+}
+
 TEST(CliEnvelope, BadArgumentsExitTwoNamingTheFlag) {
   const TempDir dir;
   const std::string out = " --out " + quote((dir / "env").string());
