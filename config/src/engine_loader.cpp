@@ -138,6 +138,9 @@ EngineParameters readEngine(MapReader root) {
     if (windup >= 0) p.anti_windup = static_cast<AntiWindup>(windup);
     const int adjustment = m.choice("step_adjustment", {"algorithm1", "capture_point"});
     if (adjustment >= 0) p.step_adjustment = static_cast<StepAdjustment>(adjustment);
+    const int feedback = m.choice("feedback", {"paper", "authors"});
+    if (feedback >= 0) p.feedback = static_cast<FeedbackStructure>(feedback);
+    m.set("authors_zmp_ratio", "-", p.authors_zmp_ratio);
     m.set("com_iterations", "passes", p.com_iterations);
     m.set("torso_pitch", "rad", p.torso_pitch);
     m.set("horizon_margin", "frames", p.horizon_margin);

@@ -95,6 +95,13 @@ std::optional<Error> validate(const EngineParameters& p) {
     return Error{"engine.step_adjustment", std::to_string(static_cast<int>(p.step_adjustment)),
                  "must be algorithm1 or capture_point"};
   }
+  if (p.feedback != FeedbackStructure::kPaper && p.feedback != FeedbackStructure::kAuthors) {
+    return Error{"engine.feedback", std::to_string(static_cast<int>(p.feedback)),
+                 "must be paper or authors"};
+  }
+  if (!std::isfinite(p.authors_zmp_ratio) || p.authors_zmp_ratio < 0 || p.authors_zmp_ratio > 1) {
+    return rangeError("engine.authors_zmp_ratio", p.authors_zmp_ratio, "must be in [0, 1]");
+  }
   if (p.com_iterations < 1 || p.com_iterations > 10) {
     return rangeError("engine.com_iterations", p.com_iterations, "must be in 1..10");
   }
@@ -150,6 +157,8 @@ struct WalkingEngine::Impl {
   // corrections_next - 1) and A0^-i, i = 1..d (see step 3).
   std::array<std::array<Eigen::Vector3d, SensorParameters::kMaxDelay>, 2> corrections{};
   int corrections_next = 0;
+  // feedback = authors: this frame's share of the CoM correction that steps absorbed.
+  std::array<Eigen::Vector3d, 2> absorbed{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   FallCause fallen = FallCause::kNone;  // latched by the fall guard until reset()
   std::array<Eigen::Matrix3d, SensorParameters::kMaxDelay + 1> a0_inverse_powers{};
   struct StepSum {
@@ -182,12 +191,18 @@ struct WalkingEngine::Impl {
   [[nodiscard]] Eigen::Vector2d supportSoleTilt(const SensorFrame& sensor_frame) const noexcept;
   [[nodiscard]] bool ikVeto(const Footstep& landing, const Footstep& support, int axis,
                             double amount) const noexcept;
-  void setVetoes(int count, const std::array<AxisMeasurement, 2>* measurement) noexcept;
+  /// e = L (y - Cm xh) of this frame from the CoM and/or the ZMP channel (zero without y).
+  [[nodiscard]] std::array<Eigen::Vector3d, 2> innovationCorrections(
+      const std::array<AxisMeasurement, 2>* measurement, bool use_com, bool use_zmp) const noexcept;
+  void setVetoes(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept;
+  /// FeedbackStructure::kAuthors: Algorithm 1 on the CoM channel's e_com; the absorbed share of
+  /// it into the observer.
+  void authorsStepAdjustment(int count, const std::array<Eigen::Vector3d, 2>& e_com) noexcept;
   /// Moves the plan (clamped to its limits) by the decided amounts, keeps the buffer equal to
   /// it, and publishes the modifications.
   void applyDecision(const Decision& decision) noexcept;
   /// StepAdjustment::kCapturePoint: this frame's move of the next landing.
-  void adjustToCapturePoint(int count) noexcept;
+  void adjustToCapturePoint(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept;
   /// Algorithm 1 decides this frame's modifications (reactive stepping by the paper's rule).
   [[nodiscard]] bool algorithm1() const noexcept {
     return parameters.modifier.enabled && parameters.step_adjustment == StepAdjustment::kAlgorithm1;
@@ -453,22 +468,26 @@ bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& suppor
   return !legs.legs[0].reachable() || !legs.legs[1].reachable();
 }
 
-void WalkingEngine::Impl::setVetoes(int count,
-                                    const std::array<AxisMeasurement, 2>* measurement) noexcept {
-  // Algorithm 1 will offer step k the amount m = Ge(t0) e (26), with e = L (y - Cm xh[k]) (8)
-  // of this frame, which is known before the controller runs: the vetoes ask the plan (and the
-  // inverse kinematics) about exactly that signed amount, so a step that can move only one way
-  // (e.g. outward, at the minimum lateral distance) is vetoed only when m points the other way.
-  const PreviewGains& gains = controller.gains();
+std::array<Eigen::Vector3d, 2> WalkingEngine::Impl::innovationCorrections(
+    const std::array<AxisMeasurement, 2>* measurement, bool use_com, bool use_zmp) const noexcept {
+  // e = L (y - Cm xh[k]) (8) of this frame, from the channels asked for.
   std::array<Eigen::Vector3d, 2> e{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  if (measurement != nullptr) {
-    for (int axis = 0; axis < 2; ++axis) {
-      const Eigen::Vector3d& xh = controller.axis(axis).observedState();
-      const AxisMeasurement& y = (*measurement)[static_cast<std::size_t>(axis)];
-      const Eigen::Vector2d innovation{y.com - xh(0), y.zmp - xh(2)};
-      e[static_cast<std::size_t>(axis)] = gains.l * innovation;
-    }
+  if (measurement == nullptr) return e;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d& xh = controller.axis(axis).observedState();
+    const AxisMeasurement& y = (*measurement)[static_cast<std::size_t>(axis)];
+    const Eigen::Vector2d innovation{use_com ? y.com - xh(0) : 0.0, use_zmp ? y.zmp - xh(2) : 0.0};
+    e[static_cast<std::size_t>(axis)] = controller.gains().l * innovation;
   }
+  return e;
+}
+
+void WalkingEngine::Impl::setVetoes(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept {
+  // Algorithm 1 will offer step k the amount m = Ge(t0) e (26), with this frame's e, which is
+  // known before the controller runs: the vetoes ask the plan (and the inverse kinematics)
+  // about exactly that signed amount, so a step that can move only one way (e.g. outward, at
+  // the minimum lateral distance) is vetoed only when m points the other way.
+  const PreviewGains& gains = controller.gains();
   const int kmax = std::min(count, parameters.modifier.kmax);
   const int preview = gains.parameters.preview;
   for (int k = 0; k < kmax; ++k) {
@@ -507,7 +526,8 @@ void WalkingEngine::Impl::countModified(std::int64_t id, int axis, double amount
   }
 }
 
-void WalkingEngine::Impl::adjustToCapturePoint(int count) noexcept {
+void WalkingEngine::Impl::adjustToCapturePoint(
+    int count, const std::array<Eigen::Vector3d, 2>& e_all) noexcept {
   // The observer's correction of this frame, e = L (y - Cm xh) (8), is the estimated
   // disturbance of the state; its part of the divergent component, e_c + e_c' / omega, grows
   // by exp(omega t) until the next touch-down t0 frames later, and so does the capture point:
@@ -527,7 +547,7 @@ void WalkingEngine::Impl::adjustToCapturePoint(int count) noexcept {
   const double grow = std::exp(omega * static_cast<double>(t0) * pp.dt);
   Decision decision;
   for (int axis = 0; axis < 2; ++axis) {
-    const Eigen::Vector3d& e = controller_frame.axes[static_cast<std::size_t>(axis)].error;
+    const Eigen::Vector3d& e = e_all[static_cast<std::size_t>(axis)];
     const double amount = (e(0) + e(1) / omega) * grow;
     if (!std::isfinite(amount) || std::abs(amount) <= parameters.modifier.dead_band) continue;
     if (parameters.ik_veto && ikVeto(plan.step(i), plan.step(i - 1), axis, amount)) continue;
@@ -538,6 +558,32 @@ void WalkingEngine::Impl::adjustToCapturePoint(int count) noexcept {
     controller.axis(axis).reference().add(m.from_frame, m.amount);
   }
   applyDecision(decision);
+}
+
+void WalkingEngine::Impl::authorsStepAdjustment(
+    int count, const std::array<Eigen::Vector3d, 2>& e_com) noexcept {
+  // Algorithm 1 on the CoM channel's correction alone (the controller ran without steps). What
+  // a step absorbed enters the observer: Theorem 1's premise, the state corrected by the share
+  // of e whose effect the shifted reference cancels; the rest of the CoM error is dropped.
+  setVetoes(count, e_com);
+  const Decision decision = controller.modifier().decide(
+      controller_frame.axes[0].frame, e_com,
+      std::span<const PlannedStep>(planned.data(), static_cast<std::size_t>(count)));
+  for (int i = 0; i < decision.count; ++i) {
+    const Modification& m = decision.items[static_cast<std::size_t>(i)];
+    controller.axis(m.axis).reference().add(m.from_frame, m.amount);
+  }
+  const int first = signals.modification_count;
+  applyDecision(decision);
+  for (int i = first; i < signals.modification_count; ++i) {
+    const AppliedModification& a = signals.modifications[static_cast<std::size_t>(i)];
+    if (a.decided.amount == 0 || a.applied == 0) continue;
+    AxisController& axis = controller.axis(a.decided.axis);
+    const double share = a.applied / a.decided.amount;
+    const Eigen::Vector3d part = share * e_com[static_cast<std::size_t>(a.decided.axis)];
+    axis.setObservedState(axis.observedState() + part);
+    absorbed[static_cast<std::size_t>(a.decided.axis)] += part;  // a correction of this frame
+  }
 }
 
 void WalkingEngine::Impl::applyDecision(const Decision& decision) noexcept {
@@ -634,15 +680,35 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
 
   // 4. Algorithm 1's inputs with vetoes, 5. controller and observer, modifications.
   const int count = plan.plannedSteps(planned, last_amount);
-  if (algorithm1()) setVetoes(count, use_measurement ? &measurement : nullptr);
-  controller.step(use_measurement ? &measurement : nullptr,
-                  std::span<const PlannedStep>(planned.data(), static_cast<std::size_t>(count)),
-                  controller_frame);
+  const std::array<AxisMeasurement, 2>* y = use_measurement ? &measurement : nullptr;
+  const bool authors = p.feedback == FeedbackStructure::kAuthors;
+  // The step adjustment's error: the paper's e (both channels), the authors' CoM channel.
+  const std::array<Eigen::Vector3d, 2> e_step = innovationCorrections(y, true, !authors);
+  absorbed = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  if (authors && y != nullptr) {
+    // The observer sees only the scaled ZMP error (its CoM input is its own estimate).
+    for (int axis = 0; axis < 2; ++axis) {
+      const Eigen::Vector3d& xh = controller.axis(axis).observedState();
+      AxisMeasurement& ya = measurement[static_cast<std::size_t>(axis)];
+      ya.com = xh(0);
+      ya.zmp = xh(2) + p.authors_zmp_ratio * (ya.zmp - xh(2));
+    }
+  }
+  if (algorithm1() && !authors) setVetoes(count, e_step);
+  // With the authors' structure the controller runs without steps (no decision of its own).
+  controller.step(
+      y,
+      std::span<const PlannedStep>(planned.data(), static_cast<std::size_t>(authors ? 0 : count)),
+      controller_frame);
   signals.modification_count = 0;
   last_amount.setZero();
   applyDecision(controller_frame.decision);
-  if (p.modifier.enabled && p.step_adjustment == StepAdjustment::kCapturePoint && use_measurement) {
-    adjustToCapturePoint(count);
+  if (p.modifier.enabled && y != nullptr) {
+    if (p.step_adjustment == StepAdjustment::kCapturePoint) {
+      adjustToCapturePoint(count, e_step);
+    } else if (authors) {
+      authorsStepAdjustment(count, e_step);
+    }
   }
 
   // The command is for frame k + 1.
@@ -722,7 +788,8 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   // (docs/engine.md, "Sensor delay").
   for (int axis = 0; axis < 2; ++axis) {
     corrections[static_cast<std::size_t>(axis)][static_cast<std::size_t>(corrections_next)] =
-        controller_frame.axes[static_cast<std::size_t>(axis)].error;
+        controller_frame.axes[static_cast<std::size_t>(axis)].error +
+        absorbed[static_cast<std::size_t>(axis)];
   }
   corrections_next = (corrections_next + 1) % SensorParameters::kMaxDelay;
 

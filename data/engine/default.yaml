@@ -86,6 +86,8 @@ engine:
   saturate_observed_zmp: true
   anti_windup: freeze     # none | held_error | freeze: the integral while the ZMP is held
   step_adjustment: algorithm1  # algorithm1 (the paper) | capture_point (the baseline)
+  feedback: paper         # paper (eq. 8) | authors (ZMP error to the observer, CoM error to steps)
+  authors_zmp_ratio: 0.25 # feedback: authors: the share of the ZMP error fed to the observer
   com_iterations: 1
   torso_pitch: 0.0        # rad
   horizon_margin: 10      # frames

@@ -9,7 +9,8 @@ std::vector<EngineConfiguration> knownConfigurations() {
   return {{"reactive", true, true},
           {"no_reactive", false, true},
           {"no_observer", true, false},
-          {"capture_point", true, true, StepAdjustment::kCapturePoint}};
+          {"capture_point", true, true, StepAdjustment::kCapturePoint},
+          {"authors", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kAuthors}};
 }
 
 EngineParameters configured(const EngineParameters& parameters,
@@ -20,6 +21,7 @@ EngineParameters configured(const EngineParameters& parameters,
   if (configuration.adjustment != StepAdjustment::kAlgorithm1) {
     p.step_adjustment = configuration.adjustment;
   }
+  if (configuration.feedback != FeedbackStructure::kPaper) p.feedback = configuration.feedback;
   return p;
 }
 

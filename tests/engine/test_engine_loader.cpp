@@ -95,6 +95,13 @@ TEST(EngineLoader, EmptyOrPartialFilesKeepTheDefaults) {
     ASSERT_TRUE(adjustment) << adjustment.error().message();
     EXPECT_EQ(adjustment->step_adjustment, mode) << text;
   }
+  auto authors =
+      config::parseEngineParameters("engine:\n  feedback: authors\n  authors_zmp_ratio: 0.5\n");
+  ASSERT_TRUE(authors) << authors.error().message();
+  EXPECT_EQ(authors->feedback, FeedbackStructure::kAuthors);
+  EXPECT_EQ(authors->authors_zmp_ratio, 0.5);
+  EXPECT_EQ(messageOf("engine:\n  feedback: both\n").rfind("engine.feedback", 0), 0u)
+      << messageOf("engine:\n  feedback: both\n");
   auto fall = config::parseEngineParameters("fall:\n  enabled: false\n  max_tilt: 0.6\n");
   ASSERT_TRUE(fall) << fall.error().message();
   EXPECT_FALSE(fall->fall.enabled);

@@ -195,6 +195,39 @@ TEST(WalkingEngine, TheCapturePointBaselineLeavesAnUndisturbedWalkAlone) {
   }
 }
 
+TEST(WalkingEngine, TheAuthorsFeedbackLeavesTheCoMErrorToTheSteps) {
+  // Standing (no step can absorb anything), a 0.5 N s push: the paper's observer takes the
+  // CoM error and the controller catches the push; with the authors' structure the CoM error
+  // only moves steps, the LIPM robot's ZMP error shows nothing of the push, the estimate stays
+  // behind and the robot falls.
+  WalkOptions options;
+  options.duration = 4.0;
+  options.stop_time = 0.1;  // never walks
+  options.pushes = {sim::Push{sim::PushKind::kForce, 2.0, {5.0, 0.0}, 0.1}};
+  EngineParameters parameters;
+  auto paper = experiments::runLipmWalk(test::naoV5(), parameters, options);
+  parameters.feedback = FeedbackStructure::kAuthors;
+  auto authors = experiments::runLipmWalk(test::naoV5(), parameters, options);
+  ASSERT_TRUE(paper && authors);
+  EXPECT_FALSE(paper->summary.fell);
+  EXPECT_LT(paper->summary.max_com_error, 0.002);
+  EXPECT_TRUE(authors->summary.fell);
+  EXPECT_GT(authors->summary.max_com_error, 0.05);
+
+  // Walking, the CoM error moves steps, and what they absorb enters the observer.
+  WalkOptions walk;
+  walk.duration = 6.0;
+  walk.pushes = {sim::Push{sim::PushKind::kForce, 3.1, {3.0, 0.0}, 0.1}};
+  auto pushed = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  ASSERT_TRUE(pushed);
+  EXPECT_GE(pushed->summary.modified_steps, 1);
+  walk.pushes.clear();
+  auto undisturbed = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  ASSERT_TRUE(undisturbed);
+  EXPECT_FALSE(undisturbed->summary.fell);
+  EXPECT_EQ(undisturbed->summary.modified_steps, 0);
+}
+
 TEST(WalkingEngine, AntiWindupKeepsTheIntegralWhileTheZmpIsHeldAndCatchesAPush) {
   // 1.5 N s from the front at 3 s, reactive stepping on: with the paper's equations the
   // integral winds up while the ZMP sits at the heels and the robot falls; frozen, it walks on.
@@ -325,6 +358,12 @@ TEST(WalkingEngine, RefusesBadParametersByName) {
   p = EngineParameters{};
   p.step_adjustment = static_cast<StepAdjustment>(5);
   EXPECT_EQ(message(p), "engine.step_adjustment = 5: must be algorithm1 or capture_point");
+  p = EngineParameters{};
+  p.feedback = static_cast<FeedbackStructure>(4);
+  EXPECT_EQ(message(p), "engine.feedback = 4: must be paper or authors");
+  p = EngineParameters{};
+  p.authors_zmp_ratio = 1.5;
+  EXPECT_EQ(message(p), "engine.authors_zmp_ratio = 1.5: must be in [0, 1]");
   p = EngineParameters{};
   p.fall.max_tilt = 2.0;
   EXPECT_EQ(message(p), "fall.max_tilt = 2: must be in (0, pi/2] (rad)");

@@ -63,6 +63,12 @@ TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheCapturePointBaseline) {
   expectNoAllocation(parameters);
 }
 
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheAuthorsFeedback) {
+  EngineParameters parameters;
+  parameters.feedback = FeedbackStructure::kAuthors;
+  expectNoAllocation(parameters);
+}
+
 TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheSimulatedNaosParameters) {
   // data/engine/mujoco.yaml: the sole's tilt, residual filters, Algorithm 1's dead band.
   auto loaded = config::loadEngineParameters(RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml");

@@ -12,8 +12,8 @@
 //   arms: shoulder_pitch, shoulder_roll, elbow_yaw, elbow_roll, wrist_yaw, swing_gain
 //   fall: enabled, max_tilt, max_com_distance (the fall guard)
 //   engine: observer_feedback, orientation_control, ik_veto, saturate_observed_zmp,
-//           anti_windup, step_adjustment, com_iterations, torso_pitch, horizon_margin,
-//           modified_step_threshold
+//           anti_windup, step_adjustment, feedback, authors_zmp_ratio, com_iterations,
+//           torso_pitch, horizon_margin, modified_step_threshold
 // Every key is optional: an absent key keeps the library default. An unknown key is refused
 // (a typo must not silently keep a default). The values are then checked by
 // rstep::validate(EngineParameters).

@@ -88,6 +88,18 @@ enum class StepAdjustment : std::uint8_t {
   kCapturePoint,
 };
 
+/// Which measurement corrects the observer and which one moves steps.
+enum class FeedbackStructure : std::uint8_t {
+  /// The paper's eq. (8): e = L (y - Cm xh) with the measured CoM and ZMP corrects the observer
+  /// every frame and is what the step adjustment acts on.
+  kPaper,
+  /// What the authors' robot code does instead (an rstep comparison): the ZMP error, scaled by
+  /// authors_zmp_ratio, corrects the observer every frame and never moves a step; the CoM
+  /// error's correction L (c_meas - c, 0) only moves steps, and enters the observer in the
+  /// share of it that a step absorbed.
+  kAuthors,
+};
+
 /// Why the fall guard stopped the engine (EngineSignals::fall).
 enum class FallCause : std::uint8_t {
   kNone,
@@ -141,6 +153,11 @@ struct EngineParameters {
   /// How reactive stepping moves the steps: the paper's Algorithm 1, or the capture-point
   /// baseline (docs/engine.md).
   StepAdjustment step_adjustment = StepAdjustment::kAlgorithm1;
+  /// Which measurement corrects the observer and which moves steps (docs/engine.md).
+  FeedbackStructure feedback = FeedbackStructure::kPaper;
+  /// feedback = authors: the share of the ZMP error fed to the observer, [0, 1] (the authors'
+  /// robot: 0.25).
+  double authors_zmp_ratio = 0.25;
   FallParameters fall;  ///< the fall guard
   /// Apply the orientation controller (section V-C). false: feet planned as if upright.
   bool orientation_control = true;

@@ -17,6 +17,8 @@ struct EngineConfiguration {
   bool observer = true;  ///< the observer fed by the sensors (if the parameters enable it)
   /// The rule reactive stepping moves steps by (engine.step_adjustment).
   StepAdjustment adjustment = StepAdjustment::kAlgorithm1;
+  /// Which measurement corrects the observer and which moves steps (engine.feedback).
+  FeedbackStructure feedback = FeedbackStructure::kPaper;
 };
 
 /// Every configuration there is: reactive (the paper's engine), no_reactive (reactive stepping
@@ -25,8 +27,8 @@ struct EngineConfiguration {
 std::vector<EngineConfiguration> knownConfigurations();
 
 /// The engine parameters of a configuration: reactive stepping and the observer switched off
-/// when it says so (never on when the parameters have them off); its step adjustment where it
-/// names one other than Algorithm 1 (otherwise the parameters' engine.step_adjustment).
+/// when it says so (never on when the parameters have them off); its step adjustment and
+/// feedback structure where it names others than the paper's (otherwise the parameters').
 EngineParameters configured(const EngineParameters& parameters,
                             const EngineConfiguration& configuration);
 
