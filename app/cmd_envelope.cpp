@@ -221,8 +221,12 @@ Command addEnvelopeCommand(CLI::App& experiment) {
   app->add_option("--speed", f->speed, "walk request vx,vy,vtheta (m/s, m/s, rad/s)")
       ->capture_default_str()
       ->type_name("VX,VY,VT");
+  std::string names;
+  for (const ex::EngineConfiguration& c : ex::knownConfigurations()) {
+    names += (names.empty() ? "" : ", ") + c.name;
+  }
   app->add_option("--configurations", f->configurations,
-                  "compared configurations, comma-separated: reactive, no_reactive, no_observer")
+                  "compared configurations, comma-separated: " + names)
       ->capture_default_str();
   app->add_option("--directions", o.directions,
                   "force directions, evenly from azimuth 0 (pushed forwards; 180: from the front)")
