@@ -201,6 +201,8 @@ struct WalkingEngine::Impl {
   /// Moves the plan (clamped to its limits) by the decided amounts, keeps the buffer equal to
   /// it, and publishes the modifications.
   void applyDecision(const Decision& decision) noexcept;
+  /// applyDecision for a decision the engine made itself: shifts the buffers first.
+  void applyOwnDecision(const Decision& decision) noexcept;
   /// StepAdjustment::kCapturePoint: this frame's move of the next landing.
   void adjustToCapturePoint(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept;
   /// Algorithm 1 decides this frame's modifications (reactive stepping by the paper's rule).
@@ -551,13 +553,10 @@ void WalkingEngine::Impl::adjustToCapturePoint(
     const double amount = (e(0) + e(1) / omega) * grow;
     if (!std::isfinite(amount) || std::abs(amount) <= parameters.modifier.dead_band) continue;
     if (parameters.ik_veto && ikVeto(plan.step(i), plan.step(i - 1), axis, amount)) continue;
-    Modification& m = decision.items[static_cast<std::size_t>(decision.count++)];
-    m = Modification{next.id, 0, axis, static_cast<int>(t0), next.begin_frame, amount};
-    // The reference from the landing on, as the controller does for Algorithm 1 (Theorem 1's
-    // premise: the buffer equals the plan).
-    controller.axis(axis).reference().add(m.from_frame, m.amount);
+    decision.items[static_cast<std::size_t>(decision.count++)] =
+        Modification{next.id, 0, axis, static_cast<int>(t0), next.begin_frame, amount};
   }
-  applyDecision(decision);
+  applyOwnDecision(decision);
 }
 
 void WalkingEngine::Impl::authorsStepAdjustment(
@@ -569,12 +568,8 @@ void WalkingEngine::Impl::authorsStepAdjustment(
   const Decision decision = controller.modifier().decide(
       controller_frame.axes[0].frame, e_com,
       std::span<const PlannedStep>(planned.data(), static_cast<std::size_t>(count)));
-  for (int i = 0; i < decision.count; ++i) {
-    const Modification& m = decision.items[static_cast<std::size_t>(i)];
-    controller.axis(m.axis).reference().add(m.from_frame, m.amount);
-  }
   const int first = signals.modification_count;
-  applyDecision(decision);
+  applyOwnDecision(decision);
   for (int i = first; i < signals.modification_count; ++i) {
     const AppliedModification& a = signals.modifications[static_cast<std::size_t>(i)];
     if (a.decided.amount == 0 || a.applied == 0) continue;
@@ -584,6 +579,16 @@ void WalkingEngine::Impl::authorsStepAdjustment(
     axis.setObservedState(axis.observedState() + part);
     absorbed[static_cast<std::size_t>(a.decided.axis)] += part;  // a correction of this frame
   }
+}
+
+void WalkingEngine::Impl::applyOwnDecision(const Decision& decision) noexcept {
+  // The reference from each landing on, as the controller does for Algorithm 1's decisions
+  // (Theorem 1's premise: the buffer equals the plan); then as those.
+  for (int i = 0; i < decision.count; ++i) {
+    const Modification& m = decision.items[static_cast<std::size_t>(i)];
+    controller.axis(m.axis).reference().add(m.from_frame, m.amount);
+  }
+  applyDecision(decision);
 }
 
 void WalkingEngine::Impl::applyDecision(const Decision& decision) noexcept {
