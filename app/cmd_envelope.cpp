@@ -101,7 +101,7 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
   auto speed = parseNumbers(f.speed, "--speed", 3, 3);
   if (!speed) return fail(app, speed.error(), kExitUsage);
   ex::EnvelopeOptions& options = f.options;
-  options.speed = {(*speed)[0], (*speed)[1], (*speed)[2]};
+  const Eigen::Vector3d request{(*speed)[0], (*speed)[1], (*speed)[2]};
   auto configurations = ex::parseConfigurations(f.configurations, "--configurations");
   if (!configurations) return fail(app, configurations.error(), kExitUsage);
   options.configurations = *configurations;
@@ -121,7 +121,7 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
   ex::EnvelopePlant plant;
   if (!mujoco_plant) {
     ex::WalkOptions walk;
-    walk.speed = options.speed;
+    walk.speed = request;
     walk.delay_frames = f.delay;
     walk.com_noise_std.setConstant(f.com_noise);
     walk.zmp_noise_std.setConstant(f.zmp_noise);
@@ -140,7 +140,7 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
     }
     if (f.delay != 0) parameters.sensors.delay_frames = f.delay;
     ex::MujocoWalkOptions walk;
-    walk.speed = options.speed;
+    walk.speed = request;
     walk.noise = f.noise;
     walk.torque_scale = f.torque_scale;
     walk.duration = 1.0;

@@ -143,6 +143,7 @@ ex::EnvelopePlant syntheticPlant(std::atomic<int>* walks, bool non_monotone = fa
   plant.name = "synthetic";
   plant.control_period = 0.01;
   plant.step_duration = 0.25;
+  plant.speed = {0.1, 0.0, 0.0};
   plant.walk =
       [walks, non_monotone](const ex::EnvelopeWalk& w) -> rstep::Expected<ex::EnvelopeWalkOutcome> {
     if (walks != nullptr) ++*walks;
@@ -255,7 +256,8 @@ TEST(EnvelopeCampaign, OutputsHoldEveryCellAndTheRatio) {
   EXPECT_EQ(csv[1].rfind("reactive,0,0,4,left,double,0,", 0), 0u) << csv[1];
   const Json json = parseJson(ex::envelopeJson(*result));
   EXPECT_EQ(json["plant"].string, "synthetic");
-  EXPECT_EQ(json["speed"].items.size(), 3u);
+  ASSERT_EQ(json["speed"].items.size(), 3u);
+  EXPECT_DOUBLE_EQ(json["speed"].items[0].number, 0.1);  // the plant's request
   EXPECT_DOUBLE_EQ(json["push_duration"].number, 0.1);
   const Json& configurations = json["configurations"];
   ASSERT_EQ(configurations.items.size(), 2u);

@@ -94,12 +94,11 @@ EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
   plant.name = "lipm";
   plant.control_period = parameters.preview.dt;
   plant.step_duration = parameters.walking.step_duration;
+  plant.speed = base.speed;
   plant.walk = [description, parameters,
                 base](const EnvelopeWalk& w) -> Expected<EnvelopeWalkOutcome> {
     WalkOptions options = base;
     options.duration = w.duration;
-    options.reactive = base.reactive && w.configuration.reactive;
-    options.observer = base.observer && w.configuration.observer;
     options.seed = w.seed;
     options.log = false;
     options.after_fall = 0;
@@ -127,7 +126,7 @@ EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
 // Options
 
 std::vector<EngineConfiguration> defaultEnvelopeConfigurations() {
-  return {{"reactive", true, true}, {"no_reactive", false, true}};
+  return parseConfigurations("reactive,no_reactive", "--configurations").value();
 }
 
 std::optional<Error> validate(const EnvelopeOptions& o) {
@@ -254,6 +253,7 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
   }
   EnvelopeResult result;
   result.plant = plant.name;
+  result.speed = plant.speed;
   result.options = options;
   EnvelopeOptions& o = result.options;
   if (o.configurations.empty()) o.configurations = defaultEnvelopeConfigurations();
@@ -521,7 +521,7 @@ std::string envelopeJson(const EnvelopeResult& result) {
   configurations += "\n  ]";
   int non_monotone = 0;
   for (const EnvelopeScan& s : result.scans) non_monotone += s.monotone() ? 0 : 1;
-  const double speed[3] = {o.speed.x(), o.speed.y(), o.speed.z()};
+  const double speed[3] = {result.speed.x(), result.speed.y(), result.speed.z()};
   JsonObject json;
   json.add("plant", jsonString(result.plant))
       .add("speed", jsonArray(speed))
@@ -623,19 +623,19 @@ std::string envelopeMarkdown(const EnvelopeResult& result, bool plots_rendered) 
   MarkdownReport md;
   md.heading(1, "rstep experiment envelope (" + result.plant + ")");
   char setup[900];
-  std::snprintf(setup, sizeof setup,
-                "Walking at (%.3g m/s, %.3g m/s, %.3g rad/s) on the %s plant; a force pulse of "
-                "%.4g s on the body from %d directions (azimuth of the force, 0 = pushed "
-                "forwards, 180 = from the front) at %d moments of one stride (%.4g s, pushes "
-                "from %.4g s); every walk lasts %.4g s (the latest pulse's end + %.4g s). Per "
-                "cell, the threshold is the largest impulse survived, found by bisection on a "
-                "grid of %.4g N s up to %.4g N s (a threshold of %.4g means it survived the "
-                "largest). %lld walks; seed %llu; engine parameters: %s.",
-                o.speed.x(), o.speed.y(), o.speed.z(), result.plant.c_str(), o.push_duration,
-                o.directions, o.phases, result.stride, o.time, result.walk_duration, o.settle,
-                o.impulse_max / impulseGridSize(o.impulse_max, o.resolution), o.impulse_max,
-                o.impulse_max, result.walks, static_cast<unsigned long long>(o.seed),
-                o.parameters_source.c_str());
+  std::snprintf(
+      setup, sizeof setup,
+      "Walking at (%.3g m/s, %.3g m/s, %.3g rad/s) on the %s plant; a force pulse of "
+      "%.4g s on the body from %d directions (azimuth of the force, 0 = pushed "
+      "forwards, 180 = from the front) at %d moments of one stride (%.4g s, pushes "
+      "from %.4g s); every walk lasts %.4g s (the latest pulse's end + %.4g s). Per "
+      "cell, the threshold is the largest impulse survived, found by bisection on a "
+      "grid of %.4g N s up to %.4g N s (a threshold of %.4g means it survived the "
+      "largest). %lld walks; seed %llu; engine parameters: %s.",
+      result.speed.x(), result.speed.y(), result.speed.z(), result.plant.c_str(), o.push_duration,
+      o.directions, o.phases, result.stride, o.time, result.walk_duration, o.settle,
+      o.impulse_max / impulseGridSize(o.impulse_max, o.resolution), o.impulse_max, o.impulse_max,
+      result.walks, static_cast<unsigned long long>(o.seed), o.parameters_source.c_str());
   md.paragraph(setup);
 
   addEnvelopeTable(md, result);

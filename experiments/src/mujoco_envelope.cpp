@@ -12,12 +12,11 @@ EnvelopePlant mujocoEnvelopePlant(const RobotDescription& description,
   plant.name = "mujoco";
   plant.control_period = description.control_period;
   plant.step_duration = parameters.walking.step_duration;
+  plant.speed = base.speed;
   plant.walk = [description, parameters,
                 base](const EnvelopeWalk& w) -> Expected<EnvelopeWalkOutcome> {
     MujocoWalkOptions options = base;
     options.duration = w.duration;
-    options.reactive = base.reactive && w.configuration.reactive;
-    options.observer = base.observer && w.configuration.observer;
     options.seed = w.seed;
     options.log = false;
     options.after_fall = 0;

@@ -172,9 +172,11 @@ const char* beamLayoutName(BeamLayout layout) {
 }
 
 std::vector<TrialConfiguration> trialConfigurations(TrialExperiment experiment) {
-  std::vector<TrialConfiguration> c{{"reactive", true, true}, {"no_reactive", false, true}};
-  if (experiment == TrialExperiment::kBeam) c.push_back({"no_observer", true, false});
-  return c;
+  return parseConfigurations(experiment == TrialExperiment::kBeam
+                                 ? "reactive,no_reactive,no_observer"
+                                 : "reactive,no_reactive",
+                             "configurations")
+      .value();
 }
 
 TrialExperimentOptions resolveDefaults(const TrialExperimentOptions& options,

@@ -81,6 +81,7 @@ struct EnvelopePlant {
   std::string name;           ///< "lipm", "mujoco" (envelope.json's "plant")
   double control_period = 0;  ///< [s]
   double step_duration = 0;   ///< walking.step_duration [s]: a stride is two steps
+  Eigen::Vector3d speed = Eigen::Vector3d::Zero();  ///< the walk request (vx, vy, vtheta)
   std::function<Expected<EnvelopeWalkOutcome>(const EnvelopeWalk&)> walk;
 };
 
@@ -95,7 +96,6 @@ EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
 
 /// docs/experiments.md ("Envelope") has the table; the flags are named in the comments.
 struct EnvelopeOptions {
-  Eigen::Vector3d speed{0.1, 0.0, 0.0};             ///< --speed, the walk request (for the outputs)
   std::vector<EngineConfiguration> configurations;  ///< --configurations; empty: the default
   int directions = 8;          ///< --directions, [1, 360], evenly from azimuth 0
   int phases = 10;             ///< --phases, [1, 1000], evenly over one stride
@@ -143,8 +143,9 @@ struct EnvelopeScan {
 
 struct EnvelopeResult {
   std::string plant;
-  EnvelopeOptions options;  ///< with the configurations resolved
-  double stride = 0;        ///< two steps [s]
+  Eigen::Vector3d speed = Eigen::Vector3d::Zero();  ///< the plant's walk request
+  EnvelopeOptions options;                          ///< with the configurations resolved
+  double stride = 0;                                ///< two steps [s]
   double walk_duration = 0;
   std::vector<EnvelopeCell> cells;  ///< by (configuration, direction, phase)
   std::vector<EnvelopeScan> scans;
