@@ -42,6 +42,7 @@ struct EnvelopeFlags {
 #ifdef RSTEP_HAVE_MUJOCO
   ex::MujocoSensorNoise noise;
   std::optional<double> torque_scale;
+  std::string profile{mujoco::name(mujoco::RobotProfile::kStiff)};
 #endif
 };
 
@@ -138,13 +139,19 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
                   "--fsr-noise",
                   kExitUsage);
     }
-    if (f.delay != 0) parameters.sensors.delay_frames = f.delay;
     ex::MujocoWalkOptions walk;
+    if (f.delay != 0) {
+      parameters.sensors.delay_frames = f.delay;
+      walk.delay_frames = f.delay;
+    }
+    auto profile = profileFlag(f.profile);
+    if (!profile) return fail(app, profile.error(), kExitUsage);
+    walk.profile = *profile;
     walk.speed = request;
     walk.noise = f.noise;
     walk.torque_scale = f.torque_scale;
     walk.duration = 1.0;
-    auto so = ex::simulationOptions(ex::walkParameters(parameters, walk), walk);
+    auto so = ex::simulationOptions(walk);
     if (!so) return fail(app, so.error(), kExitUsage);
     plant = ex::mujocoEnvelopePlant(*robot, parameters, walk);
 #endif
@@ -257,14 +264,14 @@ Command addEnvelopeCommand(CLI::App& experiment) {
       ->type_name("FILE");
   app->add_option("--delay", f->delay,
                   "sensor delay (frames), compensated by the engine (mujoco: default the "
-                  "engine's sensors.delay_frames)")
+                  "profile's sensor delay and the engine's sensors.delay_frames)")
       ->capture_default_str();
   app->add_option("--com-noise", f->com_noise, "lipm: CoM measurement noise, std (m)")
       ->capture_default_str();
   app->add_option("--zmp-noise", f->zmp_noise, "lipm: ZMP measurement noise, std (m)")
       ->capture_default_str();
 #ifdef RSTEP_HAVE_MUJOCO
-  addMujocoModelOptions(*app, f->noise, f->torque_scale);
+  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale);
 #endif
   return {app, [app, f] { return runEnvelopeCommand(*app, *f); }};
 }

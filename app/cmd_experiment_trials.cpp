@@ -61,6 +61,9 @@ struct TrialFlags {
   double momentum = 1.13;
   std::string layout = "one-foot";
   std::optional<double> beam_x, beam_y, beam_length;
+  std::string profile{mujoco::name(mujoco::RobotProfile::kStiff)};
+  ex::MujocoSensorNoise noise;
+  std::optional<double> torque_scale;
 };
 
 // Progress on stderr: one line a trial, or one line rewritten in place on a terminal.
@@ -119,6 +122,11 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
   options.jobs = f.jobs;
   options.duration = f.duration;
   options.window = f.window;
+  auto profile = profileFlag(f.profile);
+  if (!profile) return fail(app, profile.error(), kExitUsage);
+  options.profile = *profile;
+  options.noise = f.noise;
+  options.torque_scale = f.torque_scale;
   switch (experiment) {
     case ex::TrialExperiment::kPush:
       if (f.time) options.push_time = *f.time;
@@ -254,6 +262,7 @@ Command addTrialCommand(CLI::App& experiment, ex::TrialExperiment kind,
   app->add_option("--duration", f->duration, "simulated time of a trial (s); default: see docs");
   app->add_option("--window", f->window,
                   "the per-trial draw's range (s of walking; default one step cycle)");
+  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale);
   switch (kind) {
     case ex::TrialExperiment::kPush:
       app->add_option("--time", f->time, "earliest push start (s, default 6.5)");

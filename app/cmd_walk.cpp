@@ -235,6 +235,7 @@ struct MujocoFlags {
   std::string beam;  ///< X[,Y[,YAW]]
   double beam_length = 1.0;
   std::optional<double> torque_scale;
+  std::string profile{mujoco::name(mujoco::RobotProfile::kStiff)};
   ex::MujocoSensorNoise noise;
 };
 
@@ -263,7 +264,14 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
   options.seed = walk.seed;
   options.noise = flags.noise;
   options.torque_scale = flags.torque_scale;
-  if (delay_given) parameters.sensors.delay_frames = walk.delay_frames;
+  auto profile = profileFlag(flags.profile);
+  if (!profile) return fail(app, profile.error(), kExitUsage);
+  options.profile = *profile;
+  if (delay_given) {
+    // The simulated sensors' delay, and the one the engine compensates.
+    parameters.sensors.delay_frames = walk.delay_frames;
+    options.delay_frames = walk.delay_frames;
+  }
   if (!flags.pendulum.empty()) {
     // T[:MOMENTUM]: release time [s], bob momentum at the hit [N s].
     const std::size_t colon = flags.pendulum.find(':');
@@ -302,7 +310,7 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
     options.video = flags.video;
   }
   // Every check before anything runs or is written.
-  auto so = ex::simulationOptions(ex::walkParameters(parameters, options), options);
+  auto so = ex::simulationOptions(options);
   if (!so) {
     const Error& e = so.error();
     if (e.parameter.rfind("mujoco.pendulum_release", 0) == 0) {
@@ -347,23 +355,32 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
 #endif
 
 #ifdef RSTEP_HAVE_MUJOCO
-void addMujocoModelOptions(CLI::App& app, ex::MujocoSensorNoise& noise,
+void addMujocoModelOptions(CLI::App& app, std::string& profile, ex::MujocoSensorNoise& noise,
                            std::optional<double>& torque_scale) {
+  app.add_option("--profile", profile,
+                 "mujoco: the simulated robot: stiff, real_nao or simrobot2016 (servos, latencies, "
+                 "sensor noise and delay; docs/simulation.md)")
+      ->capture_default_str();
   app.add_option("--torque-scale", torque_scale,
                  "mujoco: the leg motors' torque limit as a multiple of the description's "
                  "max_torque (default " +
                      formatValue(mujoco::ModelOptions{}.torque_scale) + ", docs/simulation.md)");
-  app.add_option("--joint-noise", noise.joint, "mujoco: encoder noise, std (rad)")
-      ->capture_default_str();
-  app.add_option("--body-angle-noise", noise.body_angle, "mujoco: body angle noise, std (rad)")
-      ->capture_default_str();
-  app.add_option("--gyro-noise", noise.gyro, "mujoco: gyro noise, std (rad/s)")
-      ->capture_default_str();
+  app.add_option("--joint-noise", noise.joint,
+                 "mujoco: encoder noise, std (rad; default the profile's)");
+  app.add_option("--body-angle-noise", noise.body_angle,
+                 "mujoco: body angle noise, std (rad; default the profile's)");
+  app.add_option("--gyro-noise", noise.gyro,
+                 "mujoco: gyro noise, std (rad/s; default the profile's)");
   app.add_option("--accelerometer-noise", noise.accelerometer,
-                 "mujoco: accelerometer noise, std (m/s^2)")
-      ->capture_default_str();
-  app.add_option("--fsr-noise", noise.fsr, "mujoco: FSR noise, std per FSR (N)")
-      ->capture_default_str();
+                 "mujoco: accelerometer noise, std (m/s^2; default the profile's)");
+  app.add_option("--fsr-noise", noise.fsr,
+                 "mujoco: FSR noise, std per FSR (N; default the profile's)");
+}
+
+Expected<mujoco::RobotProfile> profileFlag(const std::string& text) {
+  auto profile = mujoco::parseRobotProfile(text);
+  if (!profile) return Error{"--profile", text, profile.error().allowed};
+  return profile;
 }
 #endif
 
@@ -456,7 +473,7 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("X[,Y[,YAW]]");
   app->add_option("--beam-length", mf.beam_length, "mujoco: length of the beam (m)")
       ->capture_default_str();
-  addMujocoModelOptions(*app, mf.noise, mf.torque_scale);
+  addMujocoModelOptions(*app, mf.profile, mf.noise, mf.torque_scale);
 #endif
   return {
       app, [app, o, delay]() -> int {

@@ -47,10 +47,14 @@ std::vector<Command> addTrialExperimentCommands(CLI::App& experiment);
 Command addEnvelopeCommand(CLI::App& experiment);
 
 #ifdef RSTEP_HAVE_MUJOCO
-/// The MuJoCo model and sensor options of `rstep walk` and the experiments: --torque-scale and
-/// --joint-noise, --body-angle-noise, --gyro-noise, --accelerometer-noise, --fsr-noise.
-void addMujocoModelOptions(CLI::App& app, experiments::MujocoSensorNoise& noise,
+/// The MuJoCo model and sensor options of `rstep walk` and the experiments: --profile,
+/// --torque-scale and --joint-noise, --body-angle-noise, --gyro-noise, --accelerometer-noise,
+/// --fsr-noise (unset: the profile's).
+void addMujocoModelOptions(CLI::App& app, std::string& profile,
+                           experiments::MujocoSensorNoise& noise,
                            std::optional<double>& torque_scale);
+/// --profile's value as a robot profile; the error names --profile.
+Expected<mujoco::RobotProfile> profileFlag(const std::string& text);
 #endif
 
 /// A staging directory beside `out` (".<name>.partial-<pid>"), created: a run writes there and

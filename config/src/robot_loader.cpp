@@ -36,6 +36,7 @@ JointDescription readJoint(MapReader m) {
   joint.max = m.number("max", "rad");
   joint.max_torque = m.optionalNumber("max_torque", "N m");
   joint.max_speed = m.optionalNumber("max_speed", "rad/s");
+  joint.stall_torque = m.optionalNumber("stall_torque", "N m");
   m.finish();
   return joint;
 }

@@ -64,7 +64,9 @@ std::optional<Error> checkJoint(const std::string& name, const JointDescription&
     return positive(name + "." + field, *value, unit);
   };
   if (auto e = motor("max_torque", j.max_torque, "N m")) return e;
-  return motor("max_speed", j.max_speed, "rad/s");
+  if (auto e = motor("max_speed", j.max_speed, "rad/s")) return e;
+  if (j.stall_torque) return positive(name + ".stall_torque", *j.stall_torque, "N m");
+  return std::nullopt;
 }
 
 std::optional<Error> checkLink(const std::string& name, const LinkMass& link) {

@@ -19,14 +19,17 @@ legs:
   thigh_length: 0.100              # nao.md chain: HipPitch -> KneePitch
   tibia_length: 0.1029             # nao.md chain: KneePitch -> AnklePitch
   foot_height: 0.04519             # nao.md chain: AnkleRoll -> sole (URDF, older docs: 0.04511)
-  joints:                          # nao.md joints table (left leg)
+  # nao.md joints table (left leg); stall_torque: Aldebaran's motor tables (RE-Max 24, gear
+  # ratio 201.3 for HipYawPitch, HipRoll, AnkleRoll, 130.85 for the pitch joints; without the
+  # gearbox's efficiency), as B-Human's robot code documents them.
+  joints:
     HipYawPitch: {axis: [0, 0.7071067811865476, -0.7071067811865476],
-                  min: -1.14529, max: 0.740718, max_torque: 3.348, max_speed: 4.16}
-    HipRoll:     {axis: [1, 0, 0], min: -0.379435, max: 0.79046, max_torque: 3.348, max_speed: 4.16}
-    HipPitch:    {axis: [0, 1, 0], min: -1.53589, max: 0.48398, max_torque: 3.023, max_speed: 6.40}
-    KneePitch:   {axis: [0, 1, 0], min: -0.0923279, max: 2.11255, max_torque: 3.023, max_speed: 6.40}
-    AnklePitch:  {axis: [0, 1, 0], min: -1.18944, max: 0.922581, max_torque: 3.023, max_speed: 6.40}
-    AnkleRoll:   {axis: [1, 0, 0], min: -0.397761, max: 0.768992, max_torque: 3.348, max_speed: 4.16}
+                  min: -1.14529, max: 0.740718, max_torque: 3.348, max_speed: 4.16, stall_torque: 11.97}
+    HipRoll:     {axis: [1, 0, 0], min: -0.379435, max: 0.79046, max_torque: 3.348, max_speed: 4.16, stall_torque: 11.97}
+    HipPitch:    {axis: [0, 1, 0], min: -1.53589, max: 0.48398, max_torque: 3.023, max_speed: 6.40, stall_torque: 7.78}
+    KneePitch:   {axis: [0, 1, 0], min: -0.0923279, max: 2.11255, max_torque: 3.023, max_speed: 6.40, stall_torque: 7.78}
+    AnklePitch:  {axis: [0, 1, 0], min: -1.18944, max: 0.922581, max_torque: 3.023, max_speed: 6.40, stall_torque: 7.78}
+    AnkleRoll:   {axis: [1, 0, 0], min: -0.397761, max: 0.768992, max_torque: 3.348, max_speed: 4.16, stall_torque: 11.97}
   links:                           # nao.md masses table; CoM in the link's own frame
     pelvis: {mass: 0.06981, com: [-0.00781, -0.01114, 0.02661]}   # moves with HipYawPitch
     hip:    {mass: 0.14053, com: [-0.01549, 0.00029, -0.00515]}   # moves with HipRoll

@@ -222,6 +222,8 @@ MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, d
   w.observer = c.observer;
   w.seed = seed;
   w.noise = o.noise;
+  w.profile = o.profile;
+  w.torque_scale = o.torque_scale;
   w.log = false;
   switch (o.experiment) {
     case TrialExperiment::kPush: {
@@ -313,7 +315,7 @@ std::optional<Error> validate(const TrialExperimentOptions& in,
   const int configurations = static_cast<int>(trialConfigurations(o.experiment).size());
   for (int i = 0; i < configurations; ++i) {
     const MujocoWalkOptions walk = trialWalkOptions(o, i);
-    auto so = simulationOptions(walkParameters(parameters, walk), walk);
+    auto so = simulationOptions(walk);
     if (!so) {
       const Error& e = so.error();
       if (e.parameter == "mujoco.pendulum_release.momentum") {

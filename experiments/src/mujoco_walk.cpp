@@ -99,13 +99,18 @@ std::optional<Error> validate(const MujocoWalkOptions& o) {
       return optionError("--beam.length", o.beam->length, "must be in (0, 10] (m)");
     }
   }
-  if (auto e = checkRange("--joint-noise", o.noise.joint, 0, 0.1, "rad")) return e;
-  if (auto e = checkRange("--body-angle-noise", o.noise.body_angle, 0, 0.1, "rad")) return e;
-  if (auto e = checkRange("--gyro-noise", o.noise.gyro, 0, 1, "rad/s")) return e;
-  if (auto e = checkRange("--accelerometer-noise", o.noise.accelerometer, 0, 5, "m/s^2")) {
-    return e;
+  const auto noise = [](const char* flag, const std::optional<double>& v, double max,
+                        const char* unit) -> std::optional<Error> {
+    return v ? checkRange(flag, *v, 0, max, unit) : std::nullopt;
+  };
+  if (auto e = noise("--joint-noise", o.noise.joint, 0.1, "rad")) return e;
+  if (auto e = noise("--body-angle-noise", o.noise.body_angle, 0.1, "rad")) return e;
+  if (auto e = noise("--gyro-noise", o.noise.gyro, 1, "rad/s")) return e;
+  if (auto e = noise("--accelerometer-noise", o.noise.accelerometer, 5, "m/s^2")) return e;
+  if (auto e = noise("--fsr-noise", o.noise.fsr, 5, "N")) return e;
+  if (o.delay_frames && (*o.delay_frames < 0 || *o.delay_frames > SensorParameters::kMaxDelay)) {
+    return Error{"--delay", std::to_string(*o.delay_frames), "must be in [0, 32] (frames)"};
   }
-  if (auto e = checkRange("--fsr-noise", o.noise.fsr, 0, 5, "N")) return e;
   if (auto e = checkRange("after_fall", o.after_fall, 0, 60, "s")) return e;
   return std::nullopt;
 }
@@ -118,17 +123,17 @@ EngineParameters walkParameters(const EngineParameters& parameters,
   return p;
 }
 
-Expected<mujoco::SimulationOptions> simulationOptions(const EngineParameters& parameters,
-                                                      const MujocoWalkOptions& options) {
+Expected<mujoco::SimulationOptions> simulationOptions(const MujocoWalkOptions& options) {
   if (auto e = validate(options)) return *e;
-  mujoco::SimulationOptions so;
-  so.delay_frames = parameters.sensors.delay_frames;  // the delay the engine compensates
+  mujoco::SimulationOptions so = mujoco::profileOptions(options.profile);
+  if (options.delay_frames) so.delay_frames = *options.delay_frames;
   so.seed = options.seed;
-  so.joint_noise = options.noise.joint;
-  so.body_angle_noise = options.noise.body_angle;
-  so.gyro_noise = options.noise.gyro;
-  so.accelerometer_noise = options.noise.accelerometer;
-  so.fsr_noise = options.noise.fsr;
+  const MujocoSensorNoise& n = options.noise;
+  so.joint_noise = n.joint.value_or(so.joint_noise);
+  so.body_angle_noise = n.body_angle.value_or(so.body_angle_noise);
+  so.gyro_noise = n.gyro.value_or(so.gyro_noise);
+  so.accelerometer_noise = n.accelerometer.value_or(so.accelerometer_noise);
+  so.fsr_noise = n.fsr.value_or(so.fsr_noise);
   so.pushes = options.pushes;
   so.model.beam = options.beam;
   if (options.torque_scale) so.model.torque_scale = *options.torque_scale;
@@ -145,7 +150,7 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
                                          const MujocoWalkOptions& options,
                                          const MujocoProgress& progress) {
   const EngineParameters parameters = walkParameters(parameters_in, options);
-  auto so = simulationOptions(parameters, options);
+  auto so = simulationOptions(options);
   if (!so) return so.error();
   auto engine = WalkingEngine::create(description, parameters);
   if (!engine) return engine.error();
@@ -168,6 +173,9 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
 
   MujocoWalkResult result;
   result.options = options;
+  result.options.delay_frames = so->delay_frames;
+  result.options.noise = {so->joint_noise, so->body_angle_noise, so->gyro_noise,
+                          so->accelerometer_noise, so->fsr_noise};
   // What ran (a configuration may have switched them off already).
   result.options.reactive = parameters.modifier.enabled;
   result.options.observer = parameters.observer_feedback;
@@ -298,11 +306,13 @@ std::string mujocoWalkSummaryJson(const MujocoWalkResult& result) {
     json.add("beam", "null");
   }
   JsonObject noise;
-  noise.add("joint", o.noise.joint)
-      .add("body_angle", o.noise.body_angle)
-      .add("gyro", o.noise.gyro)
-      .add("accelerometer", o.noise.accelerometer)
-      .add("fsr", o.noise.fsr);
+  noise.add("joint", o.noise.joint.value_or(0))
+      .add("body_angle", o.noise.body_angle.value_or(0))
+      .add("gyro", o.noise.gyro.value_or(0))
+      .add("accelerometer", o.noise.accelerometer.value_or(0))
+      .add("fsr", o.noise.fsr.value_or(0));
+  json.add("profile", jsonString(mujoco::name(o.profile)))
+      .add("sensor_delay_frames", static_cast<double>(o.delay_frames.value_or(0)));
   json.add("noise", noise.text(4)).add("video_frames", static_cast<double>(s.video_frames));
   return json.text() + "\n";
 }

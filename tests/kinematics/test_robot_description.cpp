@@ -175,9 +175,18 @@ TEST(RobotLoader, UnknownKeyIsRefused) {
 }
 
 TEST(RobotLoader, LegMotorFiguresAreRequired) {
-  const Error e = errorOf(edited(", max_torque: 3.023, max_speed: 6.40}", "}"));
+  const Error e = errorOf(edited(", max_torque: 3.023, max_speed: 6.40, stall_torque: 7.78}", "}"));
   EXPECT_EQ(e.parameter, "legs.joints.HipPitch.max_torque") << e.message();
   EXPECT_EQ(e.value.rfind("(missing)", 0), 0U) << e.message();
+}
+
+TEST(RobotLoader, StallTorqueIsOptionalButPositive) {
+  auto without = config::parseRobotDescription(edited(", stall_torque: 7.78}", "}"), "ok.yaml");
+  ASSERT_TRUE(without) << without.error().message();
+  EXPECT_FALSE(without->legs.joints[index(LegJoint::kHipPitch)].stall_torque);
+  EXPECT_EQ(*without->legs.joints[index(LegJoint::kKneePitch)].stall_torque, 7.78);
+  const Error e = errorOf(edited("stall_torque: 7.78}", "stall_torque: -1}"));
+  EXPECT_EQ(e.parameter, "legs.joints.HipPitch.stall_torque") << e.message();
 }
 
 TEST(RobotLoader, NotAMap) {

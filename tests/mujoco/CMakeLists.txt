@@ -8,6 +8,7 @@ rstep_test(test_mujoco
   test_mujoco_model.cpp
   test_mujoco_simulation.cpp
   test_mujoco_engine.cpp
+  test_mujoco_profiles.cpp
 )
 target_link_libraries(test_mujoco PRIVATE rstep::mujoco rstep::config mujoco::mujoco)
 target_compile_definitions(test_mujoco PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -183,10 +183,22 @@ TEST(MujocoModel, BadOptionsAreRefusedWithTheirNameValueAndRange) {
   EXPECT_NE(e->allowed.find("(0, 1000]"), std::string::npos) << e->message();
 
   o = ModelOptions{};
-  o.timestep = 0.01;
+  o.timestep = 0.02;
   e = mujoco::validate(o);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->parameter, "mujoco.timestep");
+
+  o = ModelOptions{};
+  o.servo_damping_ratio = 3;
+  e = mujoco::validate(o);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->message(), "mujoco.servo_damping_ratio = 3: must be in [0.3, 2] (1)");
+
+  o = ModelOptions{};
+  o.contact_time_constant = 0.001;  // below 2 timesteps
+  e = mujoco::validate(o);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->parameter, "mujoco.contact_time_constant");
 
   o = ModelOptions{};
   o.torque_scale = 20;

@@ -91,7 +91,7 @@ TEST(MujocoWalk, TheLogFollowsTheLoopFrameByFrame) {
   EXPECT_NEAR(r.frames.back().joints_true[static_cast<std::size_t>(Joint::kLKneePitch)],
               r.rows.back().joints[static_cast<std::size_t>(Joint::kLKneePitch)], 0.05);
   // The simulation's sensor delay is the one the engine compensates.
-  auto so = ex::simulationOptions(parameters, o);
+  auto so = ex::simulationOptions(o);
   ASSERT_TRUE(so);
   EXPECT_EQ(so->delay_frames, parameters.sensors.delay_frames);
   // The summary says what ran.
@@ -160,7 +160,7 @@ TEST(MujocoWalk, TheBeamIsInTheModelAndInTheSummary) {
   o.beam = mujoco::BeamOptions{};
   o.beam->center_world = {0.3, 0.05};
   o.beam->length = 0.06;
-  auto so = ex::simulationOptions(openLoop(), o);
+  auto so = ex::simulationOptions(o);
   ASSERT_TRUE(so);
   ASSERT_TRUE(so->model.beam.has_value());
   EXPECT_EQ(so->model.beam->length, 0.06);
@@ -185,7 +185,7 @@ TEST(MujocoWalk, TheSwitchesOfTheOptionsOverrideTheParameters) {
 
 TEST(MujocoWalk, BadOptionsNameTheFlagTheValueAndTheRange) {
   const auto error = [](const ex::MujocoWalkOptions& o) -> std::string {
-    auto so = ex::simulationOptions(openLoop(), o);
+    auto so = ex::simulationOptions(o);
     return so ? "" : so.error().message();
   };
   const auto with = [](auto change) {

@@ -2,13 +2,18 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "check.hpp"
 #include "rstep/core/nao_kinematics.hpp"
@@ -42,15 +47,19 @@ constexpr const char* kWorldGeom = R"( contype="0" conaffinity="1")";
 
 class Writer {
  public:
-  Writer(const RobotDescription& d, const ModelOptions& o) : d_(d), o_(o) {}
+  Writer(const RobotDescription& d, const ModelOptions& o, const JointServos& servos)
+      : d_(d), o_(o), servos_(servos) {}
 
   std::string write() {
     out_ << "<mujoco model=\"rstep_nao\">\n";
     // autolimits: 2.2.2 refuses a joint range without it (simulation.md rule 1).
     out_ << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
-    // Euler treats joint damping implicitly, which is what the servo damping needs.
+    // Euler treats joint damping implicitly, which is what the servo damping needs; the
+    // velocity servos' gain needs the implicit integrator (it treats actuator damping so).
+    const bool velocity = o_.servo == ServoModel::kVelocity;
     out_ << "  <option timestep=\"" << num(o_.timestep)
-         << "\" gravity=\"0 0 -9.80665\" integrator=\"Euler\" cone=\"pyramidal\""
+         << "\" gravity=\"0 0 -9.80665\" integrator=\"" << (velocity ? "implicit" : "Euler")
+         << "\" cone=\"pyramidal\""
             " solver=\"Newton\" iterations=\"50\" tolerance=\"1e-10\"/>\n";
     // 2.2.2 has fixed-size buffers (simulation.md rule 2).
     out_ << "  <size njmax=\"1000\" nconmax=\"200\"/>\n";
@@ -59,7 +68,8 @@ class Writer {
          << "    <joint damping=\"" << num(o_.damping) << "\" armature=\"" << num(o_.armature)
          << "\" frictionloss=\"" << num(o_.frictionloss) << "\"/>\n"
          << "    <geom rgba=\"0.85 0.85 0.9 1\" friction=\"" << num(o_.foot_friction)
-         << " 0.005 0.0001\"/>\n"
+         << " 0.005 0.0001\" solref=\"" << num(o_.contact_time_constant) << " "
+         << num(o_.contact_damping_ratio) << "\"/>\n"
          << "    <site size=\"0.004\" rgba=\"1 0.2 0.2 1\"/>\n"
          << "  </default>\n";
     out_ << "  <asset>\n"
@@ -122,7 +132,13 @@ class Writer {
   void joint(std::string_view name, const JointDescription& j, int indent) {
     out_ << std::string(static_cast<std::size_t>(indent), ' ') << "<joint name=\"" << name
          << "\" type=\"hinge\" axis=\"" << vec(j.axis.normalized()) << "\" range=\"" << num(j.min)
-         << " " << num(j.max) << "\"/>\n";
+         << " " << num(j.max) << "\"";
+    if (o_.servo != ServoModel::kPosition) {
+      for (std::size_t i = 0; i < kJointCount; ++i) {
+        if (kJointNames[i] == name) out_ << " damping=\"" << num(servos_[i].damping) << "\"";
+      }
+    }
+    out_ << "/>\n";
   }
 
   void open(const std::string& name, const Vector3d& pos, int indent) {
@@ -277,10 +293,17 @@ class Writer {
       const Joint jt = static_cast<Joint>(i);
       if (jt == Joint::kLHand || jt == Joint::kRHand || jt == Joint::kRHipYawPitch) continue;
       const JointDescription j = jointOf(jt);
-      const double torque = j.max_torque ? *j.max_torque * o_.torque_scale : o_.arm_head_max_torque;
-      out_ << "    <position name=\"" << kJointNames[i] << "\" joint=\"" << kJointNames[i]
-           << "\" kp=\"" << num(o_.kp) << "\" ctrlrange=\"" << num(j.min) << " " << num(j.max)
-           << "\" forcerange=\"" << num(-torque) << " " << num(torque) << "\"/>\n";
+      const double torque = servos_[i].torque_limit;
+      // A velocity servo's control is the target speed (NaoSimulation computes it).
+      if (o_.servo == ServoModel::kVelocity) {
+        out_ << "    <velocity name=\"" << kJointNames[i] << "\" joint=\"" << kJointNames[i]
+             << "\" kv=\"" << num(o_.velocity_servo_damping) << "\"";
+      } else {
+        out_ << "    <position name=\"" << kJointNames[i] << "\" joint=\"" << kJointNames[i]
+             << "\" kp=\"" << num(servos_[i].kp) << "\" ctrlrange=\"" << num(j.min) << " "
+             << num(j.max) << "\"";
+      }
+      out_ << " forcerange=\"" << num(-torque) << " " << num(torque) << "\"/>\n";
     }
     out_ << "  </actuator>\n";
   }
@@ -316,6 +339,7 @@ class Writer {
 
   const RobotDescription& d_;
   const ModelOptions& o_;
+  const JointServos& servos_;
   std::ostringstream out_;
 };
 
@@ -341,7 +365,7 @@ Vector3d linkBoxSize(std::string_view link) {
 }
 
 std::optional<Error> validate(const ModelOptions& o) {
-  if (auto e = checkRange("timestep", o.timestep, 0.0002, 0.002, false, "s")) return e;
+  if (auto e = checkRange("timestep", o.timestep, 0.0002, 0.01, false, "s")) return e;
   if (auto e = checkRange("kp", o.kp, 0, 1000, true, "N m/rad")) return e;
   if (auto e = checkRange("damping", o.damping, 0, 100, false, "N m s/rad")) return e;
   if (auto e = checkRange("armature", o.armature, 0, 1, false, "kg m^2")) return e;
@@ -349,6 +373,35 @@ std::optional<Error> validate(const ModelOptions& o) {
   if (auto e = checkRange("frictionloss", o.frictionloss, 0, 10, false, "N m")) return e;
   if (auto e = checkRange("foot_friction", o.foot_friction, 0.05, 5, false, "1")) return e;
   if (auto e = checkRange("arm_head_max_torque", o.arm_head_max_torque, 0, 100, true, "N m")) {
+    return e;
+  }
+  if (auto e = checkRange("servo_time_constant", o.servo_time_constant, 0.005, 0.1, false, "s")) {
+    return e;
+  }
+  if (auto e = checkRange("servo_damping_ratio", o.servo_damping_ratio, 0.3, 2, false, "1")) {
+    return e;
+  }
+  if (auto e = checkRange("stiffness", o.stiffness, 0, 1, true, "1")) return e;
+  if (auto e = checkRange("velocity_servo_gain", o.velocity_servo_gain, 0, 200, true, "1/s")) {
+    return e;
+  }
+  if (auto e = checkRange("velocity_servo_damping", o.velocity_servo_damping, 0, 1000, true,
+                          "N m s/rad")) {
+    return e;
+  }
+  if (auto e =
+          checkRange("velocity_servo_pitch_cap", o.velocity_servo_pitch_cap, 0, 100, true, "N m")) {
+    return e;
+  }
+  if (auto e =
+          checkRange("velocity_servo_roll_cap", o.velocity_servo_roll_cap, 0, 100, true, "N m")) {
+    return e;
+  }
+  if (auto e = checkRange("contact_time_constant", o.contact_time_constant, 2 * o.timestep, 1,
+                          false, "s")) {
+    return e;
+  }
+  if (auto e = checkRange("contact_damping_ratio", o.contact_damping_ratio, 0.1, 5, false, "1")) {
     return e;
   }
   if (o.beam) {
@@ -373,8 +426,172 @@ std::optional<Error> validate(const ModelOptions& o) {
   return std::nullopt;
 }
 
+namespace {
+
+/// The description of a joint by its index (right side mirrored), and whether it is a leg
+/// pitch joint (HipPitch, KneePitch, AnklePitch: the 130.85 gear).
+struct MotorOf {
+  const JointDescription* joint = nullptr;
+  bool pitch = false;
+};
+
+MotorOf motorOf(const RobotDescription& d, Joint jt) {
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    for (std::size_t i = 0; i < kLegJointCount; ++i) {
+      if (rstep::joint(side, static_cast<LegJoint>(i)) != jt) continue;
+      const auto lj = static_cast<LegJoint>(i);
+      return {&d.legs.joints[i], lj == LegJoint::kHipPitch || lj == LegJoint::kKneePitch ||
+                                     lj == LegJoint::kAnklePitch};
+    }
+  }
+  return {};
+}
+
+/// q'' = a (target - q) - b q' fitted by least squares to a joint's response to a step of its
+/// target, the torso held in the air without gravity, the other joints holding theirs.
+struct Response {
+  double a = 0;  ///< [1/s^2]
+  double b = 0;  ///< [1/s]
+};
+
+Response identify(const mjModel* m, mjData* d, int joint, int actuator) {
+  constexpr double kStep = 0.05;      // [rad]: far from every torque limit
+  constexpr double kDuration = 0.25;  // [s]
+  mj_resetData(m, d);
+  const int qa = m->jnt_qposadr[joint];
+  const int va = m->jnt_dofadr[joint];
+  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+  const int steps = static_cast<int>(std::lround(kDuration / m->opt.timestep));
+  for (int k = 0; k < steps; ++k) {
+    for (int i = 0; i < 7; ++i) d->qpos[i] = (i == 2 || i == 3) ? 1.0 : 0.0;
+    for (int i = 0; i < 6; ++i) d->qvel[i] = 0;
+    d->ctrl[actuator] = kStep;
+    mj_forward(m, d);
+    const Eigen::Vector2d x(kStep - d->qpos[qa], -d->qvel[va]);
+    normal += x * x.transpose();
+    rhs += x * d->qacc[va];
+    mj_step(m, d);
+  }
+  const Eigen::Vector2d ab = normal.ldlt().solve(rhs);
+  return {ab(0), ab(1)};
+}
+
+/// kSecondOrder's fit. The joint's inertia I = kp / a of the identified response; kp = I / T^2
+/// and the damping corrected until the response is the target's (a = 1 / T^2, b = 2 zeta / T):
+/// a few rounds, as the joints' gains interact. Leg joints are fitted on the left leg and
+/// mirrored; arm and head joints take the mass matrix's diagonal (links + armature).
+JointServos fitSecondOrder(const RobotDescription& d, const ModelOptions& o) {
+  ModelOptions base = o;
+  base.servo = ServoModel::kPosition;
+  base.beam.reset();
+  base.pendulum.reset();
+  JointServos servos{};
+  for (JointServo& s : servos) s = JointServo{base.kp, base.damping, 1e3, 0.0};
+  auto model = loadMjcf(Writer(d, base, servos).write());
+  if (!model) return servos;  // cannot happen for a validated description and options
+  mjModel* m = model->get();
+  m->opt.gravity[2] = 0;
+  DataPtr data = makeData(m);
+  mj_forward(m, data.get());  // qpos0: the zero pose; computes qM
+  const double t = o.servo_time_constant;
+  const auto set = [&](std::size_t i, double kp, double damping) {
+    servos[i].kp = kp;
+    servos[i].damping = damping;
+    const int j = mj_name2id(m, mjOBJ_JOINT, std::string(kJointNames[i]).c_str());
+    m->dof_damping[m->jnt_dofadr[j]] = damping;
+    const int a = mj_name2id(m, mjOBJ_ACTUATOR, std::string(kJointNames[i]).c_str());
+    if (a >= 0) {
+      m->actuator_gainprm[a * mjNGAIN] = kp;
+      m->actuator_biasprm[a * mjNBIAS + 1] = -kp;
+    }
+  };
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, std::string(kJointNames[i]).c_str());
+    if (j < 0) continue;
+    const double inertia = data->qM[m->dof_Madr[m->jnt_dofadr[j]]];
+    servos[i].inertia = inertia;
+    set(i, inertia / (t * t), 2 * o.servo_damping_ratio * inertia / t);
+  }
+  const std::size_t l_hyp = index(Joint::kLHipYawPitch);
+  const std::size_t r_hyp = index(Joint::kRHipYawPitch);
+  set(l_hyp, (servos[l_hyp].inertia + servos[r_hyp].inertia) / (t * t), servos[l_hyp].damping);
+  for (int round = 0; round < 4; ++round) {
+    for (std::size_t k = 0; k < kLegJointCount; ++k) {
+      const std::size_t left = index(rstep::joint(Side::kLeft, static_cast<LegJoint>(k)));
+      const std::size_t right = index(rstep::joint(Side::kRight, static_cast<LegJoint>(k)));
+      const int j = mj_name2id(m, mjOBJ_JOINT, std::string(kJointNames[left]).c_str());
+      const int a = mj_name2id(m, mjOBJ_ACTUATOR, std::string(kJointNames[left]).c_str());
+      const Response r = identify(m, data.get(), j, a);
+      const double inertia = servos[left].kp / r.a;
+      const double kp = inertia / (t * t);
+      // The damping the response lacks (or has too much of), in torque per speed.
+      const double correction = (2 * o.servo_damping_ratio / t - r.b) * inertia;
+      const double share = left == l_hyp ? 0.5 : 1.0;  // one motor, two joints
+      for (const std::size_t i : {left, right}) {
+        servos[i].inertia = inertia * share;
+        const double damping = std::max(0.0, servos[i].damping + share * correction);
+        set(i, i == r_hyp ? 0.0 : kp, damping);
+      }
+    }
+  }
+  return servos;
+}
+
+/// fitSecondOrder, computed once per description and options (it simulates).
+JointServos fittedSecondOrder(const RobotDescription& d, const ModelOptions& o) {
+  static std::mutex mutex;
+  static std::vector<std::pair<std::string, JointServos>> cache;
+  ModelOptions key_options = o;
+  key_options.beam.reset();
+  key_options.pendulum.reset();
+  JointServos none{};
+  const std::string key = Writer(d, key_options, none).write() + num(o.servo_time_constant) +
+                          num(o.servo_damping_ratio);
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& [k, servos] : cache) {
+    if (k == key) return servos;
+  }
+  cache.emplace_back(key, fitSecondOrder(d, o));
+  return cache.back().second;
+}
+
+}  // namespace
+
+JointServos jointServos(const RobotDescription& d, const ModelOptions& o) {
+  JointServos servos{};
+  if (o.servo == ServoModel::kSecondOrder) servos = fittedSecondOrder(d, o);
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const MotorOf motor = motorOf(d, static_cast<Joint>(i));
+    const JointDescription* j = motor.joint;
+    JointServo& s = servos[i];
+    switch (o.servo) {
+      case ServoModel::kPosition:
+        s.kp = o.kp;
+        s.damping = o.damping;
+        s.torque_limit =
+            j && j->max_torque ? *j->max_torque * o.torque_scale : o.arm_head_max_torque;
+        break;
+      case ServoModel::kSecondOrder:
+        s.torque_limit = j && j->stall_torque ? o.stiffness * *j->stall_torque
+                         : j && j->max_torque ? *j->max_torque * o.torque_scale
+                                              : o.arm_head_max_torque;
+        break;
+      case ServoModel::kVelocity:
+        s.kp = o.velocity_servo_gain * o.velocity_servo_damping;
+        s.damping = o.damping;
+        s.torque_limit = !j            ? o.arm_head_max_torque
+                         : motor.pitch ? o.velocity_servo_pitch_cap
+                                       : o.velocity_servo_roll_cap;
+        break;
+    }
+  }
+  return servos;
+}
+
 std::string naoMjcf(const RobotDescription& description, const ModelOptions& options) {
-  return Writer(description, options).write();
+  const JointServos servos = jointServos(description, options);
+  return Writer(description, options, servos).write();
 }
 
 void ModelDeleter::operator()(mjModel_* model) const noexcept { mj_deleteModel(model); }

@@ -109,6 +109,10 @@ std::optional<Error> validate(const SimulationOptions& o) {
   if (o.delay_frames < 0 || o.delay_frames > SensorParameters::kMaxDelay) {
     return Error{"mujoco.delay_frames", std::to_string(o.delay_frames), "must be in [0, 32]"};
   }
+  if (o.command_delay_frames < 0 || o.command_delay_frames > 10) {
+    return Error{"mujoco.command_delay_frames", std::to_string(o.command_delay_frames),
+                 "must be in [0, 10]"};
+  }
   if (auto e = checkRange("joint_noise", o.joint_noise, 0, 0.1, false, "rad")) return e;
   if (auto e = checkRange("body_angle_noise", o.body_angle_noise, 0, 0.1, false, "rad")) return e;
   if (auto e = checkRange("gyro_noise", o.gyro_noise, 0, 1, false, "rad/s")) return e;
@@ -146,6 +150,69 @@ std::optional<Error> validate(const SimulationOptions& o) {
     }
   }
   return std::nullopt;
+}
+
+std::string_view name(RobotProfile profile) {
+  switch (profile) {
+    case RobotProfile::kStiff:
+      return "stiff";
+    case RobotProfile::kRealNao:
+      return "real_nao";
+    case RobotProfile::kSimRobot2016:
+      return "simrobot2016";
+  }
+  return "stiff";
+}
+
+Expected<RobotProfile> parseRobotProfile(std::string_view text) {
+  for (const RobotProfile p : kRobotProfiles) {
+    if (name(p) == text) return p;
+  }
+  return Error{"mujoco.profile", std::string(text), "must be one of stiff, real_nao, simrobot2016"};
+}
+
+SimulationOptions profileOptions(RobotProfile profile) {
+  SimulationOptions o;
+  switch (profile) {
+    case RobotProfile::kStiff:
+      o.delay_frames = 3;  // what the engine compensates by default (sensors.delay_frames)
+      break;
+    case RobotProfile::kRealNao:
+      // The identified joints (second order, T 19 to 31 ms, damping ratio 0.64 to 0.97): the
+      // middle of both ranges; torque limit 80 % of the stall torque (the authors walk at 70
+      // to 90 % stiffness); about 3 frames between a request and its execution, 2 of them a
+      // pure delay (the servo's own lag is the third); sensor noise of B-Human's simulator's
+      // table; 3 frames of sensor delay. The armature stands for the motor's dynamics beyond
+      // the rotor: with the rotor's 0.003 kg m^2 the fitted kp (8 N m/rad at the knee) cannot
+      // hold the robot up; 0.02 gives kp 36 to 64 N m/rad, B-Human's MuJoCo Nao's 40.
+      o.model.servo = ServoModel::kSecondOrder;
+      o.model.servo_time_constant = 0.025;
+      o.model.servo_damping_ratio = 0.8;
+      o.model.stiffness = 0.8;
+      o.model.armature = 0.02;
+      o.command_delay_frames = 2;
+      o.delay_frames = 3;
+      o.joint_noise = 0.001;
+      o.body_angle_noise = 0.001;
+      o.gyro_noise = 0.0035;
+      o.accelerometer_noise = 0.03;
+      o.fsr_noise = 0.005 * kGravity;  // 0.005 kg per FSR
+      break;
+    case RobotProfile::kSimRobot2016:
+      // ODE velocity motors (speed 20 x error, 16 / 24 N m), one 10 ms physics step per
+      // frame, soft contacts, exact sensors without delay, no FSR data.
+      o.model.servo = ServoModel::kVelocity;
+      o.model.timestep = 0.01;
+      o.model.velocity_servo_gain = 20;
+      o.model.velocity_servo_pitch_cap = 16;
+      o.model.velocity_servo_roll_cap = 24;
+      // No joint damping but the motor's; the rotor's armature stays (without it MuJoCo's
+      // 10 ms step is unstable: the robot topples within 2 s).
+      o.model.damping = 0;
+      o.fsr = false;
+      break;
+  }
+  return o;
 }
 
 NaoSimulation::NaoSimulation(NaoKinematics kinematics, const SimulationOptions& options)
@@ -187,6 +254,7 @@ std::optional<Error> NaoSimulation::build() {
     qpos_adr_[i] = j < 0 ? -1 : m->jnt_qposadr[j];
     dof_adr_[i] = j < 0 ? -1 : m->jnt_dofadr[j];
     actuator_[i] = id(mjOBJ_ACTUATOR, std::string(kJointNames[i]));
+    joint_id_[i] = j;
     max_step_[i] = std::numeric_limits<double>::infinity();
   }
   if (options_.limit_speed) {
@@ -221,6 +289,7 @@ std::optional<Error> NaoSimulation::build() {
     pendulum_mocap_ = m->body_mocapid[id(mjOBJ_BODY, "pendulum_pivot")];
   }
   history_.assign(static_cast<std::size_t>(options_.delay_frames + 1), SensorFrame{});
+  commands_.assign(static_cast<std::size_t>(options_.command_delay_frames + 1), JointAngles{});
   return std::nullopt;
 }
 
@@ -268,8 +337,10 @@ void NaoSimulation::reset(const JointAngles& joint_angles) {
 
   command_ = q;
   target_ = q;
+  std::fill(commands_.begin(), commands_.end(), q);
+  commands_next_ = 0;
   for (std::size_t i = 0; i < kJointCount; ++i) {
-    if (actuator_[i] >= 0) d->ctrl[actuator_[i]] = q[i];
+    if (actuator_[i] >= 0) d->ctrl[actuator_[i]] = servoControl(i);
   }
   step_count_ = 0;
   pushes_ = options_.pushes;
@@ -318,14 +389,21 @@ const SensorFrame& NaoSimulation::sensors() const noexcept {
 
 void NaoSimulation::step(const JointAngles& command) {
   const mjModel* m = model_.get();
-  command_ = command;
+  // The command enters the delay line; the servos follow the one command_delay_frames old.
+  JointAngles& entered = commands_[static_cast<std::size_t>(commands_next_)];
+  const JointAngles& previous =
+      commands_[static_cast<std::size_t>((commands_next_ + static_cast<int>(commands_.size()) - 1) %
+                                         static_cast<int>(commands_.size()))];
+  entered = command;
   for (std::size_t i = 0; i < kJointCount; ++i) {
     if (actuator_[i] < 0) continue;
-    const int a = actuator_[i];
-    const double c = std::isfinite(command[i]) ? command[i] : target_[i];
-    command_[i] = std::clamp(c, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
+    const int j = joint_id_[i];
+    const double c = std::isfinite(command[i]) ? command[i] : previous[i];
+    entered[i] = std::clamp(c, m->jnt_range[2 * j], m->jnt_range[2 * j + 1]);
   }
-  command_[index(Joint::kRHipYawPitch)] = command_[index(Joint::kLHipYawPitch)];
+  entered[index(Joint::kRHipYawPitch)] = entered[index(Joint::kLHipYawPitch)];
+  commands_next_ = (commands_next_ + 1) % static_cast<int>(commands_.size());
+  command_ = commands_[static_cast<std::size_t>(commands_next_)];
   for (int s = 0; s < substeps_; ++s) physicsStep();
   // mj_step leaves the derived quantities (positions of bodies, contacts, sensors) of the state
   // before its integration: one mj_forward makes them those of the current state.
@@ -339,7 +417,7 @@ void NaoSimulation::physicsStep() {
   for (std::size_t i = 0; i < kJointCount; ++i) {
     if (actuator_[i] < 0) continue;
     target_[i] += std::clamp(command_[i] - target_[i], -max_step_[i], max_step_[i]);
-    d->ctrl[actuator_[i]] = target_[i];
+    d->ctrl[actuator_[i]] = servoControl(i);
   }
   // Pushes act over [start, start + duration), on whole physics steps (times from the step
   // counter, not the accumulated mjData::time).
@@ -362,6 +440,13 @@ void NaoSimulation::physicsStep() {
   mj_step(m, d);
   ++step_count_;
   if (!fall_time_) checkFall();
+}
+
+double NaoSimulation::servoControl(std::size_t joint) const noexcept {
+  const ModelOptions& o = options_.model;
+  if (o.servo != ServoModel::kVelocity) return target_[joint];
+  // The velocity servo's target speed, from the error of this physics step.
+  return o.velocity_servo_gain * (target_[joint] - data_->qpos[qpos_adr_[joint]]);
 }
 
 void NaoSimulation::updatePendulum(double t) {
@@ -563,6 +648,7 @@ SensorFrame NaoSimulation::measure() {
     for (std::size_t k = 0; k < kFsrCount; ++k) {
       double& value = f.fsr_force[index(side)][k];
       value = std::max(0.0, value + options_.fsr_noise * normal(rng_));
+      if (!options_.fsr) value = 0;  // drawn all the same: the noise stream stays aligned
     }
   }
   f.timestamp = static_cast<double>(step_count_) * m->opt.timestep;

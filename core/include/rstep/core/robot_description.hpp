@@ -35,6 +35,9 @@ struct JointDescription {
   double max = 0;                                   ///< upper limit [rad]
   std::optional<double> max_torque;                 ///< [N m]; required for the leg joints
   std::optional<double> max_speed;                  ///< [rad/s]; required for the leg joints
+  /// The motor's stall torque through the gearbox [N m], optional (the simulator's real_nao
+  /// profile needs it for the leg joints).
+  std::optional<double> stall_torque;
 };
 
 /// Mass and centre of mass of one link (left side), the CoM in the link's own frame.

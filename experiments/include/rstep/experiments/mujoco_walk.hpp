@@ -5,7 +5,8 @@
 //
 // One control period, as docs/simulation.md prescribes: engine.step(request, sim.sensors()),
 // then sim.step(command.angles); the run starts from sim.reset(engine.standingPose()), and the
-// simulation's sensor delay is the one the engine compensates (sensors.delay_frames).
+// simulation is the robot profile's (mujoco::profileOptions), its sensor delay the profile's
+// unless the options set one.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,13 +27,14 @@
 
 namespace rstep::experiments {
 
-/// Standard deviations of the simulated sensors' Gaussian noise (mujoco::SimulationOptions).
+/// Standard deviations of the simulated sensors' Gaussian noise (mujoco::SimulationOptions);
+/// nullopt: the robot profile's.
 struct MujocoSensorNoise {
-  double joint = 0;          ///< encoders [rad], [0, 0.1]
-  double body_angle = 0;     ///< roll, pitch [rad], [0, 0.1]
-  double gyro = 0;           ///< [rad/s], [0, 1]
-  double accelerometer = 0;  ///< [m/s^2], [0, 5]
-  double fsr = 0;            ///< per FSR [N], [0, 5]
+  std::optional<double> joint;          ///< encoders [rad], [0, 0.1]
+  std::optional<double> body_angle;     ///< roll, pitch [rad], [0, 0.1]
+  std::optional<double> gyro;           ///< [rad/s], [0, 1]
+  std::optional<double> accelerometer;  ///< [m/s^2], [0, 5]
+  std::optional<double> fsr;            ///< per FSR [N], [0, 5]
 };
 
 /// One closed-loop walk on the MuJoCo Nao. Defaults: forward at 0.1 m/s for 10 s.
@@ -45,6 +47,11 @@ struct MujocoWalkOptions {
   bool reactive = true;    ///< false switches Algorithm 1 off (whatever the parameters say)
   bool observer = true;    ///< false: no observer feedback (whatever the parameters say)
   std::uint64_t seed = 1;  ///< the simulation's noise
+  /// Which Nao the simulation is: servos, latencies, sensor noise and delay, FSRs.
+  mujoco::RobotProfile profile = mujoco::RobotProfile::kStiff;
+  /// The simulated sensors' delay [frames]; nullopt: the profile's. The engine compensates its
+  /// own sensors.delay_frames, which should be the same.
+  std::optional<int> delay_frames;
   MujocoSensorNoise noise;
   /// The pendulum (mujoco::PendulumOptions defaults: 1 kg, 0.5 m) released as given.
   std::optional<mujoco::PendulumRelease> pendulum;
@@ -68,10 +75,9 @@ std::optional<Error> validate(const MujocoWalkOptions& options);
 EngineParameters walkParameters(const EngineParameters& parameters,
                                 const MujocoWalkOptions& options);
 
-/// The simulation's options for the run (delay = the engine's sensors.delay_frames, noise,
-/// pushes, pendulum, beam), checked: validate(options), then mujoco::validate ("mujoco.*").
-Expected<mujoco::SimulationOptions> simulationOptions(const EngineParameters& parameters,
-                                                      const MujocoWalkOptions& options);
+/// The simulation's options for the run: the profile's, with the options' delay, noise,
+/// pushes, pendulum, beam, checked: validate(options), then mujoco::validate ("mujoco.*").
+Expected<mujoco::SimulationOptions> simulationOptions(const MujocoWalkOptions& options);
 
 /// The multi-body truth of one frame beside its WalkRow.
 struct MujocoFrame {
@@ -97,7 +103,7 @@ struct MujocoWalkSummary {
 };
 
 struct MujocoWalkResult {
-  MujocoWalkOptions options;
+  MujocoWalkOptions options;        ///< as run: delay_frames and noise filled in from the profile
   std::vector<WalkRow> rows;        ///< the engine's signals and the truth (x, y) per frame;
                                     ///< zmp_true: the contact CoP; zmp/capture_outside: 0
   std::vector<MujocoFrame> frames;  ///< parallel to rows
@@ -117,7 +123,8 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
                                          const MujocoProgress& progress = {});
 
 /// summary.json's text: the LIPM walk's keys ("plant": "mujoco") and fall_body, max_tilt,
-/// applied_impulse, push_descriptions, pendulum (or null), beam (or null), noise, video_frames.
+/// applied_impulse, push_descriptions, pendulum (or null), beam (or null), profile,
+/// sensor_delay_frames, noise, video_frames.
 std::string mujocoWalkSummaryJson(const MujocoWalkResult& result);
 
 /// log.csv (the LIPM walk's columns, then com_true_z, com_vel_true_z, torso_tilt, cop_valid,

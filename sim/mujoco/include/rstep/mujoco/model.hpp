@@ -15,17 +15,22 @@
 //   diagonal inertia of a uniform box of the link's size (linkBoxSize(), documented).
 // - the two HipYawPitch joints are coupled by a joint equality (RHipYawPitch = LHipYawPitch)
 //   and only LHipYawPitch has an actuator (one motor).
-// - position servos (kp) on every joint but RHipYawPitch, ctrlrange = joint range, forcerange =
-//   +- max_torque; joint damping and armature model the gearbox.
+// - a servo on every joint but RHipYawPitch (ServoModel): a position servo of one stiffness
+//   (kPosition), position servos fitted per joint to a second-order step response
+//   (kSecondOrder), or velocity servos (kVelocity); ctrlrange = joint range, forcerange = the
+//   torque limit; joint damping and armature model the gearbox.
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/nao_kinematics.hpp"
 #include "rstep/core/robot_description.hpp"
 
 struct mjModel_;
@@ -50,24 +55,65 @@ struct PendulumOptions {
   double radius = 0.04;  ///< bob radius [m], [0.005, 0.2]
 };
 
+/// How a motor follows its target (docs/simulation.md, "Servos").
+enum class ServoModel : std::uint8_t {
+  /// torque = kp (target - q) - damping q', |torque| <= torque_scale max_torque.
+  kPosition,
+  /// Position servo whose kp and damping are fitted per joint so that the joint, moving its
+  /// own links (torso held, zero pose), follows a step of its target as the second-order system
+  /// 1 / (T^2 s^2 + 2 zeta T s + 1): kp = I / T^2, damping = 2 zeta I / T with I the joint's
+  /// inertia (links + armature). |torque| <= stiffness stall_torque (leg joints).
+  kSecondOrder,
+  /// Velocity servo: the motor drives the joint speed towards gain (target - q) with the
+  /// damping velocity_servo_damping, |torque| <= the caps (SimRobot's ODE motors).
+  kVelocity,
+};
+
 /// Options of the generated model. docs/simulation.md has the table (unit, default, range).
 struct ModelOptions {
-  double timestep = 0.001;           ///< physics step [s], [0.0002, 0.002]
-  double kp = 150.0;                 ///< servo stiffness [N m/rad], (0, 1000]
-  double damping = 1.5;              ///< joint damping [N m s/rad], [0, 100]
-  double armature = 0.003;           ///< reflected rotor inertia [kg m^2], [0, 1]
-  double frictionloss = 0.0;         ///< joint dry friction [N m], [0, 10]
-  double foot_friction = 1.0;        ///< sliding friction of soles, floor, beam, [0.05, 5]
-  double torque_scale = 3.0;         ///< servo torque limit / the description's max_torque,
-                                     ///< [0.1, 10]
-  double arm_head_max_torque = 1.5;  ///< torque limit where the description has none [N m],
-                                     ///< (0, 100]
+  double timestep = 0.001;  ///< physics step [s], [0.0002, 0.01]
+  ServoModel servo = ServoModel::kPosition;
+  double kp = 150.0;                       ///< kPosition: servo stiffness [N m/rad], (0, 1000]
+  double damping = 1.5;                    ///< joint damping [N m s/rad], [0, 100]
+  double armature = 0.003;                 ///< reflected rotor inertia [kg m^2], [0, 1]
+  double frictionloss = 0.0;               ///< joint dry friction [N m], [0, 10]
+  double foot_friction = 1.0;              ///< sliding friction of soles, floor, beam, [0.05, 5]
+  double torque_scale = 3.0;               ///< servo torque limit / the description's max_torque,
+                                           ///< [0.1, 10]
+  double arm_head_max_torque = 1.5;        ///< torque limit where the description has none [N m],
+                                           ///< (0, 100]
+  double servo_time_constant = 0.025;      ///< kSecondOrder: T [s], [0.005, 0.1]
+  double servo_damping_ratio = 0.8;        ///< kSecondOrder: zeta, [0.3, 2]
+  double stiffness = 0.8;                  ///< kSecondOrder: torque limit / stall_torque, (0, 1]
+  double velocity_servo_gain = 20.0;       ///< kVelocity: target speed / error [1/s], (0, 200]
+  double velocity_servo_damping = 10.0;    ///< kVelocity: torque / speed error [N m s/rad],
+                                           ///< (0, 1000]
+  double velocity_servo_pitch_cap = 16.0;  ///< kVelocity: leg pitch joints [N m], (0, 100]
+  double velocity_servo_roll_cap = 24.0;   ///< kVelocity: HipYawPitch, rolls [N m], (0, 100]
+  /// Contact softness, MuJoCo's solref (time constant [s], damping ratio): [2 timestep, 1],
+  /// [0.1, 5].
+  double contact_time_constant = 0.02;
+  double contact_damping_ratio = 1.0;
   std::optional<BeamOptions> beam;
   std::optional<PendulumOptions> pendulum;
 };
 
 /// Names the option ("mujoco.kp", ...), its value and range, or nullopt.
 std::optional<Error> validate(const ModelOptions& options);
+
+/// A joint's servo as the model has it (kPosition, kSecondOrder) or drives it (kVelocity).
+struct JointServo {
+  double kp = 0;            ///< [N m/rad] (kVelocity: gain x damping)
+  double damping = 0;       ///< joint damping [N m s/rad]
+  double torque_limit = 0;  ///< [N m]
+  double inertia = 0;       ///< the joint's inertia, links + armature [kg m^2] (kSecondOrder)
+};
+using JointServos = std::array<JointServo, kJointCount>;
+
+/// The servos of every joint (RHipYawPitch: its damping; the motor is LHipYawPitch's, whose
+/// inertia and kp include both joints'). kSecondOrder compiles the model once to read the
+/// joints' inertias. Preconditions as naoMjcf's.
+JointServos jointServos(const RobotDescription& description, const ModelOptions& options);
 
 /// The MJCF text of the Nao for MuJoCo 2.2.2. Preconditions: validate(description) and
 /// validate(options) pass (create() of NaoSimulation checks both).

@@ -31,6 +31,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rstep/core/expected.hpp"
@@ -77,7 +78,9 @@ struct PendulumReport {
 /// Options of the simulation. docs/simulation.md has the table.
 struct SimulationOptions {
   ModelOptions model;
-  int delay_frames = 0;  ///< sensor delay [control periods], [0, 32]
+  int delay_frames = 0;          ///< sensor delay [control periods], [0, 32]
+  int command_delay_frames = 0;  ///< a command reaches the servos this late [periods], [0, 10]
+  bool fsr = true;               ///< false: the FSRs read 0 N (a robot without FSR data)
   std::uint64_t seed = 1;
   double joint_noise = 0.0;                 ///< encoder noise std [rad], [0, 0.1]
   double body_angle_noise = 0.0;            ///< [rad], [0, 0.1]
@@ -92,6 +95,21 @@ struct SimulationOptions {
 
 /// Names the option ("mujoco.delay_frames", ...), its value and range, or nullopt.
 std::optional<Error> validate(const SimulationOptions& options);
+
+/// Robot profiles: which Nao the simulation is (docs/simulation.md, "Robot profiles").
+enum class RobotProfile : std::uint8_t {
+  kStiff,         ///< stiff position servos, exact sensors without delay (the first model)
+  kRealNao,       ///< the real Nao's identified joints, motors, latencies and sensor noise
+  kSimRobot2016,  ///< the paper's simulator: velocity servos, 10 ms step, no FSR data
+};
+inline constexpr std::array<RobotProfile, 3> kRobotProfiles{
+    RobotProfile::kStiff, RobotProfile::kRealNao, RobotProfile::kSimRobot2016};
+/// "stiff", "real_nao", "simrobot2016".
+std::string_view name(RobotProfile profile);
+/// The profile of a name; Error "mujoco.profile" naming the known ones.
+Expected<RobotProfile> parseRobotProfile(std::string_view text);
+/// The options of a profile (no pushes, pendulum or beam; seed 1).
+SimulationOptions profileOptions(RobotProfile profile);
 
 enum class FallReason : std::uint8_t { kNone, kTilt, kBodyContact };
 
@@ -168,6 +186,8 @@ class NaoSimulation {
   NaoSimulation(NaoKinematics kinematics, const SimulationOptions& options);
   std::optional<Error> build();
   void physicsStep();
+  /// The actuator's control of a joint: its target (position servos) or its target speed.
+  [[nodiscard]] double servoControl(std::size_t joint) const noexcept;
   void updatePendulum(double t);
   void release();
   void checkFall();
@@ -190,6 +210,7 @@ class NaoSimulation {
   std::array<int, kJointCount> qpos_adr_{};  ///< by Joint, -1 for the hands
   std::array<int, kJointCount> dof_adr_{};
   std::array<int, kJointCount> actuator_{};     ///< by Joint, -1 without actuator
+  std::array<int, kJointCount> joint_id_{};     ///< by Joint, -1 for the hands
   std::array<double, kJointCount> max_step_{};  ///< max target change per physics step [rad]
   std::array<int, kSideCount> sole_geom_{};
   std::array<int, kSideCount> sole_site_{};
@@ -199,8 +220,10 @@ class NaoSimulation {
   int pendulum_qpos_ = -1, pendulum_dof_ = -1, pendulum_mocap_ = -1;
   std::int64_t step_count_ = 0;  ///< physics steps since reset()
 
-  JointAngles command_{};
+  JointAngles command_{};  ///< the command the servos follow now (after the command delay)
   JointAngles target_{};
+  std::vector<JointAngles> commands_;  ///< ring of command_delay_frames + 1 commands
+  int commands_next_ = 0;
   std::vector<Push> pushes_;
   Eigen::Vector3d applied_impulse_ = Eigen::Vector3d::Zero();
 
