@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kinematics_test_support.hpp"
+#include "rstep/config/engine_loader.hpp"
 #include "rstep/core/walking_engine.hpp"
 #include "rstep/experiments/walk.hpp"
 #include "rstep/sim/lipm_plant.hpp"
@@ -176,6 +177,42 @@ TEST(WalkingEngine, TheCapturePointBaselineCatchesAPushFromTheFrontThatAlgorithm
     }
     EXPECT_LT(moved, -0.02) << time;
     EXPECT_NEAR(capture->summary.average_speed.x(), 0.1, 0.03);
+  }
+}
+
+TEST(WalkingEngine, WithSensorNoiseReactiveSteppingKeepsTheRobotUp) {
+  // data/engine/lipm_noise.yaml with 1 mm CoM and 2 mm ZMP noise and 3 frames of delay: walking
+  // in place, the robot falls without reactive stepping (at 8.45 s, seed 3) and not with it; a
+  // 1.3 N s push from the front at 4.15 s (envelope thresholds at that phase 0.95 N s without
+  // and 2.05 N s with reactive stepping, docs/engine.md "Sensor noise on the LIPM robot").
+  auto loaded =
+      config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) + "/data/engine/lipm_noise.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  WalkOptions options;
+  options.com_noise_std.setConstant(0.001);
+  options.zmp_noise_std.setConstant(0.002);
+  options.delay_frames = 3;
+  const auto run = [&](WalkOptions o, bool reactive) {
+    o.reactive = reactive;
+    auto result = experiments::runLipmWalk(test::naoV5(), *loaded, o);
+    EXPECT_TRUE(result) << (result ? "" : result.error().message());
+    return result ? result->summary : experiments::WalkSummary{};
+  };
+  WalkOptions in_place = options;
+  in_place.speed.setZero();
+  in_place.duration = 20.0;
+  in_place.seed = 3;
+  EXPECT_FALSE(run(in_place, true).fell);
+  EXPECT_TRUE(run(in_place, false).fell);
+  for (const std::uint64_t seed : {1U, 2U}) {
+    WalkOptions pushed = options;
+    pushed.duration = 8.0;
+    pushed.seed = seed;
+    pushed.pushes = {sim::Push{sim::PushKind::kForce, 4.15, {-13.0, 0.0}, 0.1}};
+    const experiments::WalkSummary with = run(pushed, true);
+    EXPECT_FALSE(with.fell) << "seed " << seed << ": fell at " << with.fall_time;
+    EXPECT_GE(with.modified_steps, 1);
+    EXPECT_TRUE(run(pushed, false).fell) << "seed " << seed;
   }
 }
 

@@ -82,5 +82,31 @@ TEST(PushRecovery, ThePapersPushFromTheFrontFellsTheRobotEitherWay) {
   }
 }
 
+// The real_nao profile (soft fitted servos, 2 frames of command latency, 3 of sensor delay,
+// sensor noise) with its own parameter set walks forwards and sideways with reactive stepping
+// on, for every seed tried; the stiff profile's set falls on it within 4 s (docs/engine.md, "On
+// the real_nao profile").
+TEST(PushRecovery, TheRealNaoProfileWalksWithItsParameterSet) {
+  auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) +
+                                             "/data/engine/mujoco_real_nao.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  for (const Eigen::Vector3d& speed : {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.1, 0)}) {
+    for (const std::uint64_t seed : {1U, 3U}) {
+      ex::MujocoWalkOptions o;
+      o.profile = mujoco::RobotProfile::kRealNao;
+      o.speed = speed;
+      o.duration = 10.0;
+      o.seed = seed;
+      o.log = false;
+      auto result = ex::runMujocoWalk(naoV5(), *loaded, o);
+      ASSERT_TRUE(result) << result.error().message();
+      EXPECT_FALSE(result->summary.walk.fell)
+          << "speed " << speed.transpose() << " seed " << seed << " fell at "
+          << result->summary.walk.fall_time;
+      EXPECT_GT(result->summary.walk.steps, 25);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rstep::test
