@@ -203,7 +203,7 @@ int reportEnvelopeDemo(const CLI::App& app, ex::MarkdownReport& md, const ex::En
 // Runs every stage, writing into `dir`; returns the exit code.
 int runDemo(const CLI::App& app, const fs::path& dir) {
   const std::optional<fs::path> reference = findPublishedReference();
-  int count = 6;
+  int count = 7;
 #ifdef RSTEP_HAVE_MPC
   ++count;
 #endif
@@ -340,10 +340,47 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     }
   }
 
+  // The same envelope with sensor noise and delay, with the parameter set for it.
+  stage(6, count,
+        "push-recovery envelope on the LIPM robot with 1 mm / 2 mm of noise and 3 frames of "
+        "delay (data/engine/lipm_noise.yaml)");
+  {
+    auto robot = config::loadRobotDescription(defaultRobotFile());
+    if (!robot) return fail(app, robot.error(), kExitUsage);
+    auto parameters = loadEngineParametersOr("", shippedFile("data/engine/lipm_noise.yaml"));
+    if (!parameters) return fail(app, parameters.error(), kExitUsage);
+    ex::EnvelopeOptions options;
+    options.jobs = jobs;
+    options.parameters_source = "`data/engine/lipm_noise.yaml`";
+    auto configurations =
+        ex::parseConfigurations("reactive,no_reactive,capture_point", "configurations");
+    if (!configurations) return fail(app, configurations.error(), kExitFailure);
+    options.configurations = *configurations;
+    ex::WalkOptions walk;
+    walk.com_noise_std.setConstant(0.001);
+    walk.zmp_noise_std.setConstant(0.002);
+    walk.delay_frames = 3;
+    const ex::EnvelopePlant plant = ex::lipmEnvelopePlant(*robot, *parameters, walk);
+    if (const int code = reportEnvelopeDemo(
+            app, md, plant, options, "Push-recovery envelope on the LIPM robot with sensor noise",
+            "envelope-lipm-noise",
+            "`rstep experiment envelope --plant lipm --config data/engine/lipm_noise.yaml "
+            "--com-noise 0.001 --zmp-noise 0.002 --delay 3 --configurations "
+            "reactive,no_reactive,capture_point`: the campaign above with 1 mm of CoM and 2 mm of "
+            "ZMP measurement noise and 3 frames of sensor delay, with the parameter set for a "
+            "noisy robot (observer measurement weights 30, Algorithm 1's bounds 20 cm / 10 cm; "
+            "with the defaults every configuration falls undisturbed). Here reactive stepping "
+            "saves the robot: from the front it survives 2.8 times the impulse it survives "
+            "without (docs/engine.md, \"Sensor noise on the LIPM robot\").",
+            dir, gnuplot)) {
+      return code;
+    }
+  }
+
 #ifdef RSTEP_HAVE_MPC
   // The paper's timing comparison (section VI-B): the preview engine's frame against the MPC
   // with automatic footstep placement, on the same machine in the same run.
-  stage(6, count, "timing: preview engine frame vs MPC (10 Hz and 100 Hz, fixed and varying)");
+  stage(7, count, "timing: preview engine frame vs MPC (10 Hz and 100 Hz, fixed and varying)");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);

@@ -26,13 +26,10 @@ namespace rstep::app {
 namespace ex = rstep::experiments;
 namespace fs = std::filesystem;
 
-namespace {
-/// A file shipped with rstep: relative to the current directory, else the source tree's.
 fs::path shippedFile(const fs::path& relative) {
   if (fs::exists(relative)) return relative;
   return fs::path(RSTEP_SOURCE_DIR) / relative;
 }
-}  // namespace
 
 fs::path defaultRobotFile() { return shippedFile("data/robots/nao_v5.yaml"); }
 

@@ -91,6 +91,9 @@ Expected<experiments::LipmExampleResult> runLipmExampleWith(const std::string& z
 /// fig2.png, fig6.png".
 std::string describeOutputs(const experiments::LipmOutputs& outputs);
 
+/// A file shipped with rstep (e.g. "data/engine/lipm_noise.yaml"): relative to the current
+/// directory, else the source tree's.
+std::filesystem::path shippedFile(const std::filesystem::path& relative);
 /// The robot description shipped with rstep: ./data/robots/nao_v5.yaml, else the source tree's.
 std::filesystem::path defaultRobotFile();
 /// The engine parameters of every MuJoCo run (data/engine/mujoco.yaml, found the same way).

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -259,6 +260,21 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_NE(report.find("median ratio capture_point / no_reactive"), std::string::npos);
   EXPECT_NE(report.find("Push-recovery envelope on the LIPM robot"), std::string::npos);
   EXPECT_NE(report.find("median ratio reactive / no_reactive"), std::string::npos);
+  // With sensor noise (data/engine/lipm_noise.yaml) reactive stepping raises the thresholds from
+  // the front by far more than half (2.8 times the median, docs/engine.md).
+  EXPECT_NE(report.find("Push-recovery envelope on the LIPM robot with sensor noise"),
+            std::string::npos);
+  const std::vector<std::string> noisy =
+      lines(readFile(dir / "envelope-lipm-noise" / "envelope.csv"));
+  EXPECT_EQ(noisy.size(), 1u + 3u * 8u * 10u);
+  std::map<std::string, double> front;  // sum of the thresholds at 180 deg, by configuration
+  for (std::size_t i = 1; i < noisy.size(); ++i) {
+    std::vector<std::string> f;
+    std::stringstream row(noisy[i]);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    if (f.size() > 7 && f[1] == "180") front[f[0]] += std::stod(f[7]);
+  }
+  EXPECT_GT(front["reactive"], 1.5 * front["no_reactive"]);
 #ifdef RSTEP_HAVE_MUJOCO
   // One push trial on the MuJoCo Nao with and one without reactive stepping.
   EXPECT_TRUE(

@@ -100,9 +100,8 @@ TEST(PushRecovery, TheRealNaoProfileWalksWithItsParameterSet) {
       o.log = false;
       auto result = ex::runMujocoWalk(naoV5(), *loaded, o);
       ASSERT_TRUE(result) << result.error().message();
-      EXPECT_FALSE(result->summary.walk.fell)
-          << "speed " << speed.transpose() << " seed " << seed << " fell at "
-          << result->summary.walk.fall_time;
+      EXPECT_FALSE(result->summary.walk.fell) << "speed " << speed.transpose() << " seed " << seed
+                                              << " fell at " << result->summary.walk.fall_time;
       EXPECT_GT(result->summary.walk.steps, 25);
     }
   }
