@@ -11,8 +11,8 @@ function(rstep_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# An "allocates nothing" test: its own executable, with the global operator new replaced by
-# the counting one of support/counting_new.cpp.
+# An "allocates nothing" test: its own executable, with the global operator new and the
+# malloc family replaced by the counting ones of support/counting_new.cpp.
 function(rstep_alloc_test name)
   rstep_test(${name} ${ARGN} ${PROJECT_SOURCE_DIR}/tests/support/counting_new.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -27,6 +27,8 @@ rstep_test(test_core
 )
 # Counts heap allocations by replacing the global operator new: its own executable.
 rstep_test(test_realtime test_realtime.cpp)
+# The counter of the rstep_alloc_test executables sees operator new, malloc and Eigen.
+rstep_alloc_test(test_allocation_counter support/test_counting_new.cpp)
 
 if(RSTEP_BUILD_APP)
   rstep_test(test_experiments test_lipm_example.cpp test_cli.cpp test_report.cpp

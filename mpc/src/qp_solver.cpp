@@ -327,7 +327,15 @@ QpInfo QpSolver::solve(const QpProblem& p, std::span<const int> warm_start) noex
   }
   auto j0 = j0_.topLeftCorner(n, n);
   j0.setIdentity();
-  l.triangularView<Eigen::Lower>().transpose().solveInPlace(j0);
+  // Column by column: L^-T is upper triangular, so column c solves the leading (c+1) block. A
+  // solve with the whole matrix as right-hand side would take Eigen's blocked path, whose
+  // workspace is heap-allocated beyond 128 KiB (n > 128).
+  for (int c = 0; c < n; ++c) {
+    l.topLeftCorner(c + 1, c + 1)
+        .triangularView<Eigen::Lower>()
+        .transpose()
+        .solveInPlace(j0.col(c).head(c + 1));
+  }
   d_.head(n).noalias() = j0.transpose() * p.gradient();
   x0_.head(n).noalias() = -j0 * d_.head(n);
   for (int i = 0; i < mi_; ++i) row_norm_(i) = std::max(p.ineqMatrix().row(i).norm(), kEps);
