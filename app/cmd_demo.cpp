@@ -18,6 +18,8 @@
 #ifdef RSTEP_HAVE_MUJOCO
 #include "rstep/experiments/mujoco_envelope.hpp"
 #include "rstep/experiments/mujoco_experiment.hpp"
+#include "rstep/experiments/mujoco_walk.hpp"
+#include "rstep/mujoco/model.hpp"
 #endif
 
 namespace rstep::app {
@@ -123,6 +125,55 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
 }
 
 #ifdef RSTEP_HAVE_MUJOCO
+// The MuJoCo Nao's robot profiles: their servos as the model has them, and a 10 s walk of each
+// with its parameter set.
+int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot) {
+  struct Row {
+    mujoco::RobotProfile profile;
+    const char* config;
+  };
+  const Row profiles[] = {{mujoco::RobotProfile::kStiff, "data/engine/mujoco.yaml"},
+                          {mujoco::RobotProfile::kRealNao, "data/engine/mujoco_real_nao.yaml"},
+                          {mujoco::RobotProfile::kSimRobot2016, "data/engine/mujoco.yaml"}};
+  std::vector<std::vector<std::string>> rows;
+  for (const Row& r : profiles) {
+    auto parameters = loadEngineParametersOr("", shippedFile(r.config));
+    if (!parameters) return fail(app, parameters.error(), kExitUsage);
+    const mujoco::SimulationOptions so = mujoco::profileOptions(r.profile);
+    const mujoco::JointServos servos = mujoco::jointServos(robot, so.model);
+    const mujoco::JointServo& knee = servos[index(Joint::kLKneePitch)];
+    const mujoco::JointServo& roll = servos[index(Joint::kLHipRoll)];
+    ex::MujocoWalkOptions walk;
+    walk.profile = r.profile;
+    walk.log = false;
+    auto walked = ex::runMujocoWalk(robot, *parameters, walk);
+    if (!walked) return fail(app, walked.error(), kExitFailure);
+    const ex::WalkSummary& w = walked->summary.walk;
+    const bool velocity = so.model.servo == mujoco::ServoModel::kVelocity;
+    rows.push_back(
+        {std::string(mujoco::name(r.profile)),
+         velocity ? "velocity, " + number(so.model.velocity_servo_gain, 3) + " 1/s x error"
+                  : number(knee.kp, 3) + " / " + number(roll.kp, 3),
+         number(knee.torque_limit, 3) + " / " + number(roll.torque_limit, 3),
+         std::to_string(so.command_delay_frames) + " / " + std::to_string(so.delay_frames),
+         so.fsr ? "yes" : "no", std::string("`") + r.config + "`",
+         w.fell ? "fell at " + number(w.fall_time, 3) + " s" : "no fall", std::to_string(w.steps),
+         number(w.average_speed.x(), 3)});
+  }
+  md.heading(2, "Robot profiles of the MuJoCo Nao")
+      .paragraph(
+          "`rstep walk --plant mujoco --profile P --config C --duration 10`: the same engine on "
+          "three simulated Naos (docs/simulation.md, \"Robot profiles\"): `stiff` (the first "
+          "model), `real_nao` (servos fitted to the real Nao's identified joints: T 25 ms, "
+          "damping ratio 0.8; 80 % of the stall torque; command latency, sensor delay and "
+          "noise) and `simrobot2016` (the paper's simulator: velocity servos, 10 ms step, no "
+          "FSR data). Servo gains of LKneePitch / LHipRoll.")
+      .table({"profile", "kp [N m/rad]", "torque limit [N m]", "command / sensor delay [frames]",
+              "FSRs", "engine parameters", "10 s at 0.1 m/s", "steps", "average vx [m/s]"},
+             rows);
+  return kExitOk;
+}
+
 struct PushDemo {
   std::string title;
   std::string subdir;
@@ -208,7 +259,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
   ++count;
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
-  count += 2;
+  count += 3;
 #endif
   const int jobs = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
   const auto gnuplot = findGnuplotOrWarn();
@@ -410,6 +461,13 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 #endif
 
 #ifdef RSTEP_HAVE_MUJOCO
+  stage(count - 3, count, "robot profiles of the MuJoCo Nao: a 10 s walk on each");
+  {
+    auto robot = config::loadRobotDescription(defaultRobotFile());
+    if (!robot) return fail(app, robot.error(), kExitUsage);
+    if (const int code = reportProfilesDemo(app, md, *robot)) return code;
+  }
+
   // Experiment C on the MuJoCo Nao with and without reactive stepping: the paper's push from the
   // front (one trial each way) and the push from behind that this model recovers from (ten).
   stage(count - 2, count,

@@ -285,6 +285,11 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_NE(report.find("| reactive | 6."), std::string::npos) << report;
   EXPECT_NE(report.find("| no_reactive | 6."), std::string::npos) << report;
   EXPECT_EQ(lines(readFile(dir / "envelope-mujoco" / "envelope.csv")).size(), 1u + 2u * 4u * 4u);
+  // The robot profiles: stiff and real_nao walk 10 s with their parameter sets.
+  EXPECT_NE(report.find("Robot profiles of the MuJoCo Nao"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(report, std::regex(R"(\| stiff \|[^\n]*\| no fall \|)"))) << report;
+  EXPECT_TRUE(std::regex_search(report, std::regex(R"(\| real_nao \|[^\n]*\| no fall \|)")))
+      << report;
 #endif
   // rstep finds ../shared beside its source tree, as the test does.
   if (fs::exists(kPublishedFile)) {
