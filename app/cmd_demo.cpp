@@ -419,7 +419,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
             "--com-noise 0.001 --zmp-noise 0.002 --delay 3 --configurations "
             "reactive,no_reactive,capture_point`: the campaign above with 1 mm of CoM and 2 mm of "
             "ZMP measurement noise and 3 frames of sensor delay, with the parameter set for a "
-            "noisy robot (observer measurement weights 30, Algorithm 1's bounds 20 cm / 10 cm; "
+            "noisy robot (observer measurement weights 30, Algorithm 1's bounds 20 cm / 15 cm; "
             "with the defaults every configuration falls undisturbed). Here reactive stepping "
             "saves the robot: from the front it survives 2.8 times the impulse it survives "
             "without (docs/engine.md, \"Sensor noise on the LIPM robot\").",

@@ -6,4 +6,4 @@ preview:
   ro: [30.0, 30.0]     # observer measurement weights: with ro = (1, 1) 1 mm / 2 mm of noise
                        # fells the robot within 2 s, reactive stepping or not
 step_modifier:
-  mmax: [0.2, 0.1]     # m: Algorithm 1's bounds widened from the paper's 5 cm / 2 cm
+  mmax: [0.2, 0.15]    # m: Algorithm 1's bounds widened from the paper's 5 cm / 2 cm
