@@ -198,6 +198,22 @@ TEST(MujocoProfiles, TheCommandReachesTheServosCommandDelayFramesLate) {
   EXPECT_DOUBLE_EQ(sim.data()->ctrl[a], start + 0.3);
 }
 
+TEST(MujocoProfiles, ANonFiniteCommandKeepsThePreviousOneWithAndWithoutDelay) {
+  for (const int delay : {0, 2}) {
+    mujoco::SimulationOptions o;
+    o.command_delay_frames = delay;
+    o.limit_speed = false;
+    NaoSimulation sim = standingSimulation(o);
+    const int a = mj_name2id(sim.model(), mjOBJ_ACTUATOR, "LShoulderPitch");
+    JointAngles command = sim.jointAngles();
+    command[index(Joint::kLShoulderPitch)] = 0.5;
+    sim.step(command);
+    command[index(Joint::kLShoulderPitch)] = std::nan("");
+    for (int k = 0; k < delay + 2; ++k) sim.step(command);
+    EXPECT_DOUBLE_EQ(sim.data()->ctrl[a], 0.5) << "delay " << delay;
+  }
+}
+
 TEST(MujocoProfiles, WithoutFsrDataTheFsrsReadZero) {
   mujoco::SimulationOptions o;
   o.fsr = false;

@@ -389,11 +389,12 @@ const SensorFrame& NaoSimulation::sensors() const noexcept {
 
 void NaoSimulation::step(const JointAngles& command) {
   const mjModel* m = model_.get();
-  // The command enters the delay line; the servos follow the one command_delay_frames old.
+  // The command enters the delay line; the servos follow the one command_delay_frames old. A
+  // non-finite angle keeps the previous command's (a copy: with no delay it is the same slot).
+  const int size = static_cast<int>(commands_.size());
+  const JointAngles previous =
+      commands_[static_cast<std::size_t>((commands_next_ + size - 1) % size)];
   JointAngles& entered = commands_[static_cast<std::size_t>(commands_next_)];
-  const JointAngles& previous =
-      commands_[static_cast<std::size_t>((commands_next_ + static_cast<int>(commands_.size()) - 1) %
-                                         static_cast<int>(commands_.size()))];
   entered = command;
   for (std::size_t i = 0; i < kJointCount; ++i) {
     if (actuator_[i] < 0) continue;
@@ -402,7 +403,7 @@ void NaoSimulation::step(const JointAngles& command) {
     entered[i] = std::clamp(c, m->jnt_range[2 * j], m->jnt_range[2 * j + 1]);
   }
   entered[index(Joint::kRHipYawPitch)] = entered[index(Joint::kLHipYawPitch)];
-  commands_next_ = (commands_next_ + 1) % static_cast<int>(commands_.size());
+  commands_next_ = (commands_next_ + 1) % size;
   command_ = commands_[static_cast<std::size_t>(commands_next_)];
   for (int s = 0; s < substeps_; ++s) physicsStep();
   // mj_step leaves the derived quantities (positions of bodies, contacts, sensors) of the state

@@ -60,9 +60,10 @@ enum class ServoModel : std::uint8_t {
   /// torque = kp (target - q) - damping q', |torque| <= torque_scale max_torque.
   kPosition,
   /// Position servo whose kp and damping are fitted per joint so that the joint, moving its
-  /// own links (torso held, zero pose), follows a step of its target as the second-order system
-  /// 1 / (T^2 s^2 + 2 zeta T s + 1): kp = I / T^2, damping = 2 zeta I / T with I the joint's
-  /// inertia (links + armature). |torque| <= stiffness stall_torque (leg joints).
+  /// own links (torso held, zero pose, the other joints holding), follows a step of its target
+  /// as the second-order system 1 / (T^2 s^2 + 2 zeta T s + 1): kp = I / T^2 with I the
+  /// joint's inertia identified from its simulated step response, the damping corrected until
+  /// the response's matches 2 zeta / T (jointServos()). |torque| <= stiffness stall_torque.
   kSecondOrder,
   /// Velocity servo: the motor drives the joint speed towards gain (target - q) with the
   /// damping velocity_servo_damping, |torque| <= the caps (SimRobot's ODE motors).
@@ -106,13 +107,14 @@ struct JointServo {
   double kp = 0;            ///< [N m/rad] (kVelocity: gain x damping)
   double damping = 0;       ///< joint damping [N m s/rad]
   double torque_limit = 0;  ///< [N m]
-  double inertia = 0;       ///< the joint's inertia, links + armature [kg m^2] (kSecondOrder)
+  double inertia = 0;       ///< kSecondOrder: the joint's identified inertia [kg m^2]
 };
 using JointServos = std::array<JointServo, kJointCount>;
 
-/// The servos of every joint (RHipYawPitch: its damping; the motor is LHipYawPitch's, whose
-/// inertia and kp include both joints'). kSecondOrder compiles the model once to read the
-/// joints' inertias. Preconditions as naoMjcf's.
+/// The servos of every joint (RHipYawPitch: its damping; the motor is LHipYawPitch's, whose kp
+/// moves both joints). kSecondOrder fits them by simulating step responses of the leg joints
+/// (about 0.6 s, once per description and options: cached); arm and head joints take the mass
+/// matrix's diagonal. Preconditions as naoMjcf's.
 JointServos jointServos(const RobotDescription& description, const ModelOptions& options);
 
 /// The MJCF text of the Nao for MuJoCo 2.2.2. Preconditions: validate(description) and
