@@ -39,6 +39,7 @@ struct EnvelopeFlags {
   int delay = 0;
   double com_noise = 0;
   double zmp_noise = 0;
+  std::optional<double> gyro_noise;  ///< both plants
 #ifdef RSTEP_HAVE_MUJOCO
   ex::MujocoSensorNoise noise;
   std::optional<double> torque_scale;
@@ -126,6 +127,7 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
     walk.delay_frames = f.delay;
     walk.com_noise_std.setConstant(f.com_noise);
     walk.zmp_noise_std.setConstant(f.zmp_noise);
+    walk.gyro_noise_std.setConstant(f.gyro_noise.value_or(0.0));
     walk.duration = 1.0;
     if (auto e = ex::validate(walk)) return fail(app, *e, kExitUsage);
     if (auto e = validate(parameters)) return fail(app, *e, kExitUsage);
@@ -149,6 +151,7 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
     walk.profile = *profile;
     walk.speed = request;
     walk.noise = f.noise;
+    if (f.gyro_noise) walk.noise.gyro = f.gyro_noise;
     walk.torque_scale = f.torque_scale;
     walk.duration = 1.0;
     auto so = ex::simulationOptions(walk);
@@ -270,8 +273,12 @@ Command addEnvelopeCommand(CLI::App& experiment) {
       ->capture_default_str();
   app->add_option("--zmp-noise", f->zmp_noise, "lipm: ZMP measurement noise, std (m)")
       ->capture_default_str();
+  app->add_option(
+      "--gyro-noise", f->gyro_noise,
+      "gyro noise, std (rad/s; lipm: of the roll and pitch rates, default 0; mujoco: default "
+      "the profile's)");
 #ifdef RSTEP_HAVE_MUJOCO
-  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale);
+  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale, false);
 #endif
   return {app, [app, f] { return runEnvelopeCommand(*app, *f); }};
 }

@@ -107,7 +107,7 @@ int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
                 kExitUsage);
   }
   if (walk.stop_time >= 0 || walk.delay_frames != 0 || !walk.reactive || !walk.observer ||
-      walk.com_noise_std.any() || walk.zmp_noise_std.any()) {
+      walk.com_noise_std.any() || walk.zmp_noise_std.any() || walk.gyro_noise_std.any()) {
     return fail(app,
                 "--stop, --delay, --no-reactive, --no-observer and the noise options apply to "
                 "the preview engine only: not with --controller mpc",
@@ -353,7 +353,7 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
 
 #ifdef RSTEP_HAVE_MUJOCO
 void addMujocoModelOptions(CLI::App& app, std::string& profile, ex::MujocoSensorNoise& noise,
-                           std::optional<double>& torque_scale) {
+                           std::optional<double>& torque_scale, bool gyro_flag) {
   app.add_option("--profile", profile,
                  "mujoco: the simulated robot: stiff, real_nao or simrobot2016 (servos, latencies, "
                  "sensor noise and delay; docs/simulation.md)")
@@ -366,8 +366,10 @@ void addMujocoModelOptions(CLI::App& app, std::string& profile, ex::MujocoSensor
                  "mujoco: encoder noise, std (rad; default the profile's)");
   app.add_option("--body-angle-noise", noise.body_angle,
                  "mujoco: body angle noise, std (rad; default the profile's)");
-  app.add_option("--gyro-noise", noise.gyro,
-                 "mujoco: gyro noise, std (rad/s; default the profile's)");
+  if (gyro_flag) {
+    app.add_option("--gyro-noise", noise.gyro,
+                   "mujoco: gyro noise, std (rad/s; default the profile's)");
+  }
   app.add_option("--accelerometer-noise", noise.accelerometer,
                  "mujoco: accelerometer noise, std (m/s^2; default the profile's)");
   app.add_option("--fsr-noise", noise.fsr,
@@ -400,6 +402,7 @@ Command addWalkCommand(CLI::App& parent) {
     int delay = 0;
     double com_noise = 0;
     double zmp_noise = 0;
+    std::optional<double> gyro_noise;  ///< both plants
     std::string robot;
     std::string config;
     std::string out = "out/walk";
@@ -442,6 +445,10 @@ Command addWalkCommand(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--zmp-noise", o->zmp_noise, "ZMP measurement noise, std (m)")
       ->capture_default_str();
+  app->add_option(
+      "--gyro-noise", o->gyro_noise,
+      "gyro noise, std (rad/s; lipm: of the roll and pitch rates, default 0; mujoco: default "
+      "the profile's)");
   app->add_option("--robot", o->robot, "robot description (default data/robots/nao_v5.yaml)")
       ->type_name("FILE");
   app->add_option("--config", o->config,
@@ -470,7 +477,7 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("X[,Y[,YAW]]");
   app->add_option("--beam-length", mf.beam_length, "mujoco: length of the beam (m)")
       ->capture_default_str();
-  addMujocoModelOptions(*app, mf.profile, mf.noise, mf.torque_scale);
+  addMujocoModelOptions(*app, mf.profile, mf.noise, mf.torque_scale, false);
 #endif
   return {
       app, [app, o, delay]() -> int {
@@ -517,6 +524,7 @@ Command addWalkCommand(CLI::App& parent) {
         options.delay_frames = o->delay;
         options.com_noise_std.setConstant(o->com_noise);
         options.zmp_noise_std.setConstant(o->zmp_noise);
+        if (!mujoco_plant) options.gyro_noise_std.setConstant(o->gyro_noise.value_or(0.0));
         if (auto e = ex::validate(options)) return fail(*app, *e, kExitUsage);
         if (o->controller != "preview" && o->controller != "mpc") {
           return fail(*app, "--controller = '" + o->controller + "': must be preview or mpc",
@@ -541,7 +549,9 @@ Command addWalkCommand(CLI::App& parent) {
         const EngineParameters parameters = *loaded;
 #ifdef RSTEP_HAVE_MUJOCO
         if (mujoco_plant) {
-          return runMujocoWalkCommand(*app, options, delay->count() > 0, m, *robot, parameters,
+          MujocoFlags flags = m;
+          if (o->gyro_noise) flags.noise.gyro = o->gyro_noise;
+          return runMujocoWalkCommand(*app, options, delay->count() > 0, flags, *robot, parameters,
                                       o->out);
         }
 #endif

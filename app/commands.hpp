@@ -50,9 +50,10 @@ Command addEnvelopeCommand(CLI::App& experiment);
 /// The MuJoCo model and sensor options of `rstep walk` and the experiments: --profile,
 /// --torque-scale and --joint-noise, --body-angle-noise, --gyro-noise, --accelerometer-noise,
 /// --fsr-noise (unset: the profile's).
+/// gyro_flag = false: the caller registers --gyro-noise itself (it applies to the LIPM too).
 void addMujocoModelOptions(CLI::App& app, std::string& profile,
                            experiments::MujocoSensorNoise& noise,
-                           std::optional<double>& torque_scale);
+                           std::optional<double>& torque_scale, bool gyro_flag = true);
 /// --profile's value as a robot profile; the error names --profile.
 Expected<mujoco::RobotProfile> profileFlag(const std::string& text);
 #endif

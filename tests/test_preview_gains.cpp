@@ -202,19 +202,19 @@ std::vector<InvalidCase> invalidCases() {
                  std::to_string(n)});
   }
   c.push_back(
-      {"ql not symmetric", [](PreviewParameters& p) { p.ql(0, 1) = 0.5; }, "observer.ql", "0.5"});
-  c.push_back({"ql not PSD", [](PreviewParameters& p) { p.ql(1, 1) = -1.0; }, "observer.ql", "-1"});
-  c.push_back({"ql nan", [](PreviewParameters& p) { p.ql(2, 2) = kNan; }, "observer.ql", "nan"});
-  c.push_back({"ql inf", [](PreviewParameters& p) { p.ql(0, 2) = p.ql(2, 0) = kInf; },
-               "observer.ql", "inf"});
+      {"ql not symmetric", [](PreviewParameters& p) { p.ql(0, 1) = 0.5; }, "preview.ql", "0.5"});
+  c.push_back({"ql not PSD", [](PreviewParameters& p) { p.ql(1, 1) = -1.0; }, "preview.ql", "-1"});
+  c.push_back({"ql nan", [](PreviewParameters& p) { p.ql(2, 2) = kNan; }, "preview.ql", "nan"});
+  c.push_back({"ql inf", [](PreviewParameters& p) { p.ql(0, 2) = p.ql(2, 0) = kInf; }, "preview.ql",
+               "inf"});
   c.push_back(
-      {"ro singular", [](PreviewParameters& p) { p.ro(1, 1) = 0.0; }, "observer.ro", "[1 0; 0 0]"});
+      {"ro singular", [](PreviewParameters& p) { p.ro(1, 1) = 0.0; }, "preview.ro", "[1 0; 0 0]"});
   c.push_back(
-      {"ro indefinite", [](PreviewParameters& p) { p.ro(0, 0) = -2.0; }, "observer.ro", "-2"});
+      {"ro indefinite", [](PreviewParameters& p) { p.ro(0, 0) = -2.0; }, "preview.ro", "-2"});
   c.push_back(
-      {"ro not symmetric", [](PreviewParameters& p) { p.ro(1, 0) = 0.3; }, "observer.ro", "0.3"});
-  c.push_back({"ro nan", [](PreviewParameters& p) { p.ro(0, 0) = kNan; }, "observer.ro", "nan"});
-  c.push_back({"ro inf", [](PreviewParameters& p) { p.ro(1, 1) = kInf; }, "observer.ro", "inf"});
+      {"ro not symmetric", [](PreviewParameters& p) { p.ro(1, 0) = 0.3; }, "preview.ro", "0.3"});
+  c.push_back({"ro nan", [](PreviewParameters& p) { p.ro(0, 0) = kNan; }, "preview.ro", "nan"});
+  c.push_back({"ro inf", [](PreviewParameters& p) { p.ro(1, 1) = kInf; }, "preview.ro", "inf"});
   return c;
 }
 
@@ -270,7 +270,7 @@ TEST(Gains, ObserverWeightBlindToZmpModeIsRefused) {
   EXPECT_FALSE(validate(p).has_value());
   auto g = computePreviewGains(p);
   ASSERT_FALSE(g);
-  EXPECT_NE(g.error().parameter.find("observer.ql"), std::string::npos) << g.error().message();
+  EXPECT_NE(g.error().parameter.find("preview.ql"), std::string::npos) << g.error().message();
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ EngineParameters readEngine(MapReader root) {
     Eigen::Vector2d ro = q.ro.diagonal();
     m.set("ro", "diagonal of RO", ro);
     q.ro = ro.asDiagonal();
+    m.set("rv", "-", q.rv);
     const int d = m.choice("discretization", {"euler", "exact"});
     if (d >= 0) q.discretization = d == 0 ? LipmDiscretization::kEuler : LipmDiscretization::kExact;
   });
@@ -106,6 +107,7 @@ EngineParameters readEngine(MapReader root) {
     if (tilt >= 0) s.tilt_source = tilt == 0 ? TiltSource::kTorso : TiltSource::kSupportSole;
     m.set("com_filter_time", "s", s.com_filter_time);
     m.set("zmp_filter_time", "s", s.zmp_filter_time);
+    m.set("velocity_filter_time", "s", s.velocity_filter_time);
     m.set("control_period", "s", s.control_period);
     m.set("max_joint_angle", "rad", s.max_joint_angle);
     m.set("max_body_angle", "rad", s.max_body_angle);
@@ -138,7 +140,7 @@ EngineParameters readEngine(MapReader root) {
     if (windup >= 0) p.anti_windup = static_cast<AntiWindup>(windup);
     const int adjustment = m.choice("step_adjustment", {"algorithm1", "capture_point"});
     if (adjustment >= 0) p.step_adjustment = static_cast<StepAdjustment>(adjustment);
-    const int feedback = m.choice("feedback", {"paper", "authors"});
+    const int feedback = m.choice("feedback", {"paper", "authors", "velocity"});
     if (feedback >= 0) p.feedback = static_cast<FeedbackStructure>(feedback);
     m.set("authors_zmp_ratio", "-", p.authors_zmp_ratio);
     m.set("com_iterations", "passes", p.com_iterations);

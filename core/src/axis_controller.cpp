@@ -39,9 +39,16 @@ unsigned AxisController::step(const AxisMeasurement* measurement, AxisFrame& out
 
   // Observer error, eq. (8): e = L (y - Cm xh). No (or a non-finite) measurement: open loop.
   if (measurement != nullptr && std::isfinite(measurement->com) &&
-      std::isfinite(measurement->zmp)) {
-    const Eigen::Vector2d innovation(measurement->com - xh_(0), measurement->zmp - xh_(2));
-    out.error = g.l * innovation;
+      std::isfinite(measurement->zmp) &&
+      (!measurement->has_velocity || std::isfinite(measurement->com_velocity))) {
+    if (measurement->has_velocity) {
+      const Eigen::Vector3d innovation(
+          measurement->com - xh_(0), measurement->com_velocity - xh_(1), measurement->zmp - xh_(2));
+      out.error = g.l_velocity * innovation;
+    } else {
+      const Eigen::Vector2d innovation(measurement->com - xh_(0), measurement->zmp - xh_(2));
+      out.error = g.l * innovation;
+    }
   } else {
     out.error.setZero();
     if (measurement != nullptr) status |= kMeasurementRejected;

@@ -64,8 +64,9 @@ std::optional<Error> validate(const PreviewParameters& p) {
   }
   if (auto e = nonNegative("preview.qx", p.qx)) return e;
   if (auto e = positive("preview.r", p.r, "weight")) return e;
-  if (auto e = definite("observer.ql", p.ql, false)) return e;
-  if (auto e = definite("observer.ro", p.ro, true)) return e;
+  if (auto e = definite("preview.ql", p.ql, false)) return e;
+  if (auto e = definite("preview.ro", p.ro, true)) return e;
+  if (auto e = positive("preview.rv", p.rv, "weight")) return e;
   return std::nullopt;
 }
 
@@ -144,14 +145,25 @@ Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) 
 
   // Observer (8): L = dlqr(A0^T, Cm^T, Ql, RO)^T.
   auto dual = solveDare(a0.transpose(), out.model.cm.transpose(), parameters.ql, parameters.ro,
-                        "observer.ql, observer.ro");
+                        "preview.ql, preview.ro");
   if (!dual) return dual.error();
   out.l = dual->k.transpose();
   out.observer_residual = dual->relative_residual;
   out.observer_spectral_radius = dual->spectral_radius;
+  // The same with the CoM velocity measured too: Cm = I, RO extended by rv.
+  Eigen::Matrix3d ro3 = Eigen::Matrix3d::Zero();
+  ro3(0, 0) = parameters.ro(0, 0);
+  ro3(0, 2) = parameters.ro(0, 1);
+  ro3(2, 0) = parameters.ro(1, 0);
+  ro3(2, 2) = parameters.ro(1, 1);
+  ro3(1, 1) = parameters.rv;
+  auto dual3 = solveDare(a0.transpose(), Eigen::Matrix3d::Identity(), parameters.ql, ro3,
+                         "preview.ql, preview.ro, preview.rv");
+  if (!dual3) return dual3.error();
+  out.l_velocity = dual3->k.transpose();
 
   if (!out.gd.allFinite() || !out.gx.allFinite() || !std::isfinite(out.gi) || !out.l.allFinite() ||
-      !out.ge_table.allFinite()) {
+      !out.l_velocity.allFinite() || !out.ge_table.allFinite()) {
     return Error{"preview", "non-finite gains", "the parameters must give finite gains"};
   }
   return out;

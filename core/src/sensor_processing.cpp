@@ -42,8 +42,10 @@ std::optional<Error> validate(const SensorParameters& p) {
                  "must be torso or support_sole"};
   }
   if (auto e = positive("sensors.control_period", p.control_period, "s")) return e;
-  for (const auto& [name, value] : {std::pair{"sensors.com_filter_time", p.com_filter_time},
-                                    std::pair{"sensors.zmp_filter_time", p.zmp_filter_time}}) {
+  for (const auto& [name, value] :
+       {std::pair{"sensors.com_filter_time", p.com_filter_time},
+        std::pair{"sensors.zmp_filter_time", p.zmp_filter_time},
+        std::pair{"sensors.velocity_filter_time", p.velocity_filter_time}}) {
     if (!std::isfinite(value) || value < 0.0 || value > 10.0) {
       return Error{name, formatValue(value), "must be in [0, 10] (s)"};
     }
@@ -116,6 +118,8 @@ void SensorProcessor::reset() noexcept {
   com_residual_.setZero();
   zmp_residual_.setZero();
   have_com_residual_ = false;
+  velocity_residual_.setZero();
+  have_velocity_residual_ = false;
   have_zmp_residual_ = false;
   history_next_ = 0;
   history_count_ = 0;
@@ -187,10 +191,13 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
   // The engine's own values: if they are not finite nothing can be measured against them.
   const bool context_ok = finite(context.foot_world[0]) && finite(context.foot_world[1]) &&
                           context.target_com_world.allFinite() &&
-                          context.expected_zmp_world.allFinite();
+                          context.expected_zmp_world.allFinite() &&
+                          context.target_com_velocity_world.allFinite();
   if (!context_ok) {
     out.flags = flags | kBadContext | kNoCom | kNoZmp;
     out.com_valid = false;
+    out.com_velocity_valid = false;
+    out.com_velocity_world.setZero();
     out.zmp_valid = false;
     out.com_world = last_com_;
     out.zmp_world = last_zmp_;
@@ -297,6 +304,16 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
   } else {
     out.com_valid = false;
   }
+  // Its rate from the gyro: d/dt R(phi) (c - q) = R(phi) (w x (c - q)), roll and pitch only.
+  const Eigen::Vector3d tilt_rate{last_gyro_.x(), last_gyro_.y(), 0.0};
+  const Eigen::Vector2d rate =
+      (bodyRotation(last_body_angle_) * tilt_rate.cross(past.target_com_world - pivot)).head<2>();
+  out.com_velocity_world =
+      context.target_com_velocity_world +
+      filtered(rate, p.velocity_filter_time, velocity_residual_, have_velocity_residual_);
+  out.com_velocity_valid =
+      body_angle_usable && (flags & kGyroInvalid) == 0 && out.com_velocity_world.allFinite();
+  if (!out.com_velocity_valid) out.com_velocity_world = context.target_com_velocity_world;
   if (!out.com_valid) {
     flags |= kNoCom;
     out.com_world = last_com_;

@@ -95,9 +95,10 @@ std::optional<Error> validate(const EngineParameters& p) {
     return Error{"engine.step_adjustment", std::to_string(static_cast<int>(p.step_adjustment)),
                  "must be algorithm1 or capture_point"};
   }
-  if (p.feedback != FeedbackStructure::kPaper && p.feedback != FeedbackStructure::kAuthors) {
+  if (p.feedback != FeedbackStructure::kPaper && p.feedback != FeedbackStructure::kAuthors &&
+      p.feedback != FeedbackStructure::kVelocity) {
     return Error{"engine.feedback", std::to_string(static_cast<int>(p.feedback)),
-                 "must be paper or authors"};
+                 "must be paper, authors or velocity"};
   }
   if (!std::isfinite(p.authors_zmp_ratio) || p.authors_zmp_ratio < 0 || p.authors_zmp_ratio > 1) {
     return rangeError("engine.authors_zmp_ratio", p.authors_zmp_ratio, "must be in [0, 1]");
@@ -478,6 +479,12 @@ std::array<Eigen::Vector3d, 2> WalkingEngine::Impl::innovationCorrections(
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Vector3d& xh = controller.axis(axis).observedState();
     const AxisMeasurement& y = (*measurement)[static_cast<std::size_t>(axis)];
+    if (y.has_velocity) {
+      const Eigen::Vector3d innovation{use_com ? y.com - xh(0) : 0.0, y.com_velocity - xh(1),
+                                       use_zmp ? y.zmp - xh(2) : 0.0};
+      e[static_cast<std::size_t>(axis)] = controller.gains().l_velocity * innovation;
+      continue;
+    }
     const Eigen::Vector2d innovation{use_com ? y.com - xh(0) : 0.0, use_zmp ? y.zmp - xh(2) : 0.0};
     e[static_cast<std::size_t>(axis)] = controller.gains().l * innovation;
   }
@@ -653,6 +660,8 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     const double heading =
         meanYaw(context.foot_world[0].yaw_world, context.foot_world[1].yaw_world);
     tilted.body_angle = tiltInWorld(tilted.body_angle, heading);
+    tilted.gyro_torso.head<2>() =
+        Eigen::Rotation2Dd(heading) * sensor_frame.gyro_torso.head<2>().eval();
     sensors.process(tilted, context, measured);
   }
   // A CoP without a foot that should carry weight is biased towards the other foot: the
@@ -665,6 +674,10 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     const Eigen::Vector3d& xh = controller.axis(axis).observedState();
     AxisMeasurement& y = measurement[static_cast<std::size_t>(axis)];
     y = measured.axisMeasurement(axis, xh(0), xh(2));
+    if (p.feedback == FeedbackStructure::kVelocity) {
+      y.has_velocity = true;
+      y.com_velocity = measured.com_velocity_valid ? measured.com_velocity_world(axis) : xh(1);
+    }
     // The sensors describe frame k - d; the processor compared them with the estimate that
     // frame had then (y = Cm xh[k] + y_raw[k-d] - Cm xh[k-d]). The corrections applied since
     // (e of frames k-d .. k-1) already contain part of what y_raw shows: compare with the
@@ -680,6 +693,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
       }
       if (measured.com_valid) y.com -= since(0);
       if (measured.zmp_valid) y.zmp -= since(2);
+      if (measured.com_velocity_valid) y.com_velocity -= since(1);
     }
   }
 
@@ -888,6 +902,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
                     stance.phase != Phase::kSingleSupport || support == Side::kRight};
   context.target_com_world = com_target;
   context.expected_zmp_world = {cf.axes[0].next(2), cf.axes[1].next(2)};
+  context.target_com_velocity_world = {cf.axes[0].next(1), cf.axes[1].next(1)};
 
   // Signals.
   signals.frame = k;
@@ -908,7 +923,9 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   }
   signals.zmp_measured = measured.zmp_world;
   signals.com_measured = measured.com_world;
+  signals.com_velocity_measured = measured.com_velocity_world;
   signals.com_target = com_target;
+  signals.com_target_velocity = context.target_com_velocity_world;
   signals.measurement_used = use_measurement;
   signals.foot = foot;
   signals.swing_target = swing_target;

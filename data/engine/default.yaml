@@ -11,6 +11,7 @@ preview:
   r: 1.0e-10            # weight of the input (ZMP rate)
   ql: [1.0, 1000.0, 1.0]   # observer state weights (c, c', p); docs/engine.md: why 1000
   ro: [1.0, 1.0]           # observer measurement weights (CoM, ZMP)
+  rv: 1000.0               # observer weight of the gyro CoM velocity (feedback: velocity)
   discretization: exact    # euler (paper eq. 4) | exact
 step_modifier:
   enabled: true         # reactive stepping (Algorithm 1)
@@ -60,6 +61,7 @@ sensors:
   tilt_source: torso    # torso (IMU angles) | support_sole (IMU + leg kinematics)
   com_filter_time: 0.0  # s, low-pass of the CoM residual (0: off)
   zmp_filter_time: 0.0  # s, low-pass of the ZMP residual (0: off)
+  velocity_filter_time: 0.0  # s, low-pass of the gyro CoM velocity residual (0: off)
   control_period: 0.01  # s
   max_joint_angle: 3.141592653589793      # rad
   max_body_angle: 1.5707963267948966      # rad
@@ -86,7 +88,7 @@ engine:
   saturate_observed_zmp: true
   anti_windup: freeze     # none | held_error | freeze: the integral while the ZMP is held
   step_adjustment: algorithm1  # algorithm1 (the paper) | capture_point (the baseline)
-  feedback: paper         # paper (eq. 8) | authors (ZMP error to the observer, CoM error to steps)
+  feedback: paper         # paper (eq. 8) | authors (ZMP error to the observer, CoM error to steps) | velocity (eq. 8 + gyro CoM velocity)
   authors_zmp_ratio: 0.25 # feedback: authors: the share of the ZMP error fed to the observer
   com_iterations: 1
   torso_pitch: 0.0        # rad

@@ -10,7 +10,8 @@ std::vector<EngineConfiguration> knownConfigurations() {
           {"no_reactive", false, true},
           {"no_observer", true, false},
           {"capture_point", true, true, StepAdjustment::kCapturePoint},
-          {"authors", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kAuthors}};
+          {"authors", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kAuthors},
+          {"velocity", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kVelocity}};
 }
 
 EngineParameters configured(const EngineParameters& parameters,

@@ -50,6 +50,8 @@ std::optional<Error> validate(const WalkOptions& o) {
       return optionError("--com-noise", o.com_noise_std(i), "must be in [0, 0.1] (m)");
     if (!std::isfinite(o.zmp_noise_std(i)) || o.zmp_noise_std(i) < 0 || o.zmp_noise_std(i) > 0.1)
       return optionError("--zmp-noise", o.zmp_noise_std(i), "must be in [0, 0.1] (m)");
+    if (!std::isfinite(o.gyro_noise_std(i)) || o.gyro_noise_std(i) < 0 || o.gyro_noise_std(i) > 1)
+      return optionError("--gyro-noise", o.gyro_noise_std(i), "must be in [0, 1] (rad/s)");
   }
   if (o.delay_frames < 0 || o.delay_frames > sim::LipmPlantParameters::kMaxDelay) {
     return optionError(
@@ -81,6 +83,7 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
   plant.seed = options.seed;
   plant.com_noise_std = options.com_noise_std;
   plant.zmp_noise_std = options.zmp_noise_std;
+  plant.gyro_noise_std = options.gyro_noise_std;
   plant.delay_frames = options.delay_frames;
   // The ZMP saturates at the support polygon (LipmRobot): a fall is the capture point leaving
   // it for capture_time (docs/plant.md).
@@ -255,6 +258,7 @@ std::vector<Column> walkLogColumns(std::span<const WalkRow> rows,
     add("com_obs_" + a, [i](const WalkRow& r) { return r.signals.com_observed(i); });
     add("com_vel_obs_" + a, [i](const WalkRow& r) { return r.signals.com_velocity_observed(i); });
     add("com_meas_" + a, [i](const WalkRow& r) { return r.signals.com_measured(i); });
+    add("com_vel_meas_" + a, [i](const WalkRow& r) { return r.signals.com_velocity_measured(i); });
     add("com_true_" + a, [i](const WalkRow& r) { return r.com_true(i); });
     add("com_vel_true_" + a, [i](const WalkRow& r) { return r.com_velocity_true(i); });
     add("com_target_" + a, [i](const WalkRow& r) { return r.signals.com_target(i); });

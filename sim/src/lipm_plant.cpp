@@ -30,6 +30,8 @@ std::optional<Error> validate(const LipmPlantParameters& p) {
   if (auto e = positive("plant.mass", p.mass, "kg")) return e;
   if (auto e = nonNegative("plant.com_noise_std_x", p.com_noise_std.x(), "m")) return e;
   if (auto e = nonNegative("plant.com_noise_std_y", p.com_noise_std.y(), "m")) return e;
+  if (auto e = nonNegative("plant.gyro_noise_std_x", p.gyro_noise_std.x(), "rad/s")) return e;
+  if (auto e = nonNegative("plant.gyro_noise_std_y", p.gyro_noise_std.y(), "rad/s")) return e;
   if (auto e = nonNegative("plant.zmp_noise_std_x", p.zmp_noise_std.x(), "m")) return e;
   if (auto e = nonNegative("plant.zmp_noise_std_y", p.zmp_noise_std.y(), "m")) return e;
   if (p.delay_frames < 0 || p.delay_frames > LipmPlantParameters::kMaxDelay) {
@@ -109,9 +111,9 @@ void LipmPlant::reset(const Eigen::Vector2d& com_world, const Eigen::Vector2d& c
   velocity_ = ok ? com_velocity_world : Eigen::Vector2d::Zero();
   zmp_ = ok ? zmp_world : Eigen::Vector2d::Zero();
   frame_ = 0;
-  for (Sample& s : delay_line_) s = Sample{com_, zmp_};
+  for (Sample& s : delay_line_) s = Sample{com_, zmp_, velocity_};
   delay_next_ = 0;
-  measurement_ = PlantMeasurement{com_, zmp_};
+  measurement_ = PlantMeasurement{com_, zmp_, com_, velocity_, Eigen::Vector2d::Zero()};
   rng_.seed(p_.seed);
   normal_.reset();
   fall_reason_ = FallReason::kNone;
@@ -163,7 +165,7 @@ void LipmPlant::advance(const Eigen::Vector2d& zmp_begin_in,
 
   // Delay line and noisy measurement.
   constexpr int kLine = LipmPlantParameters::kMaxDelay + 1;
-  delay_line_[static_cast<std::size_t>(delay_next_)] = Sample{com_, zmp_};
+  delay_line_[static_cast<std::size_t>(delay_next_)] = Sample{com_, zmp_, velocity_};
   const int read = (delay_next_ - p_.delay_frames + kLine) % kLine;
   delay_next_ = (delay_next_ + 1) % kLine;
   const Sample& delayed = delay_line_[static_cast<std::size_t>(read)];
@@ -175,6 +177,14 @@ void LipmPlant::advance(const Eigen::Vector2d& zmp_begin_in,
       delayed.com + Eigen::Vector2d(n0 * p_.com_noise_std.x(), n1 * p_.com_noise_std.y());
   measurement_.zmp_world =
       delayed.zmp + Eigen::Vector2d(n2 * p_.zmp_noise_std.x(), n3 * p_.zmp_noise_std.y());
+  measurement_.com_exact_world = delayed.com;
+  measurement_.com_velocity_world = delayed.velocity;
+  // Drawn only when asked for, so that the other channels' noise stays that of the same seed.
+  if (p_.gyro_noise_std.any()) {
+    const double n4 = normal_(rng_);
+    const double n5 = normal_(rng_);
+    measurement_.gyro_noise = {n4 * p_.gyro_noise_std.x(), n5 * p_.gyro_noise_std.y()};
+  }
 
   checkFall(zmp_begin, zmp_end);
 }

@@ -119,6 +119,7 @@ void LipmRobot::record(const WalkingEngine& engine) noexcept {
   const bool single = s.phase == Phase::kSingleSupport;
   c.loaded = {!single || s.support == Side::kLeft, !single || s.support == Side::kRight};
   c.com_target = s.com_target;
+  c.com_target_velocity = s.com_target_velocity;
   history_[static_cast<std::size_t>(history_next_)] = c;
   history_next_ = (history_next_ + 1) % static_cast<int>(history_.size());
   history_count_ = std::min(history_count_ + 1, static_cast<int>(history_.size()));
@@ -136,7 +137,6 @@ void LipmRobot::reset(const WalkingEngine& engine) noexcept {
   history_next_ = 0;
   plant_.reset(s.com_observed, Eigen::Vector2d::Zero(), s.zmp_observed);
   record(engine);
-  last_body_angle_.setZero();
   polygon_count_ = 0;
   synthesize(engine.command().angles);
 }
@@ -206,11 +206,18 @@ void LipmRobot::synthesize(const JointAngles& joints) noexcept {
   const double heading = meanYaw(c.foot[0].yaw_world, c.foot[1].yaw_world);
   const Eigen::Vector2d phi =
       tiltInHeading(bodyAngleFor(pivot, c.com_target, m.com_world), heading);
-  const double dt = plant_.parameters().dt;
   sensors_.body_angle = phi;
-  sensors_.gyro_torso = {(phi.x() - last_body_angle_.x()) / dt,
-                         (phi.y() - last_body_angle_.y()) / dt, 0.0};
-  last_body_angle_ = phi;
+  // The gyro sees the body's rotation about the pivot, not the CoM measurement's noise nor the
+  // change of pivot at a support exchange: the rate w that moves the CoM relative to the
+  // target by the LIPM's velocity residual, w x (c_target - q) = c' - c_target' (small angles),
+  // plus its own noise.
+  const double height = std::max(c.com_target.z() - pivot.z(), 1e-3);
+  const Eigen::Vector2d residual_rate = m.com_velocity_world - c.com_target_velocity;
+  const Eigen::Vector2d rate =
+      Eigen::Rotation2Dd(-heading) *
+          Eigen::Vector2d(-residual_rate.y() / height, residual_rate.x() / height) +
+      m.gyro_noise;
+  sensors_.gyro_torso = {rate.x(), rate.y(), 0.0};
   sensors_.accelerometer_torso = bodyRotation(phi).transpose() * Eigen::Vector3d{0.0, 0.0, g};
   sensors_.joint_angles = joints;
   sensors_.timestamp = plant_.time();

@@ -397,7 +397,7 @@ TEST(WalkingEngine, RefusesBadParametersByName) {
   EXPECT_EQ(message(p), "engine.step_adjustment = 5: must be algorithm1 or capture_point");
   p = EngineParameters{};
   p.feedback = static_cast<FeedbackStructure>(4);
-  EXPECT_EQ(message(p), "engine.feedback = 4: must be paper or authors");
+  EXPECT_EQ(message(p), "engine.feedback = 4: must be paper, authors or velocity");
   p = EngineParameters{};
   p.authors_zmp_ratio = 1.5;
   EXPECT_EQ(message(p), "engine.authors_zmp_ratio = 1.5: must be in [0, 1]");

@@ -15,6 +15,10 @@ namespace rstep {
 struct AxisMeasurement {
   double com = 0;
   double zmp = 0;
+  /// Measured CoM velocity [m/s], used when has_velocity (an rstep addition): then
+  /// e = L_v (y - xh) with y = (com, com_velocity, zmp) instead of eq. (8)'s L (y - Cm xh).
+  double com_velocity = 0;
+  bool has_velocity = false;
 };
 
 /// Signals of one frame of one axis, for the caller and for logging.
@@ -34,7 +38,8 @@ struct AxisFrame {
 ///
 /// One frame k, in this order (that of the paper's published example):
 ///   1. observed = xh[k]
-///   2. e = L (y - Cm xh[k])            (e = 0 without a valid measurement: open loop)
+///   2. e = L (y - Cm xh[k])            (e = 0 without a valid measurement: open loop;
+///                                         L_v (y - xh[k]) with a measured CoM velocity)
 ///   3. u = -Gi v - Gx xh[k] - sum_{j=1..N} Gd_j p_ref[k+j]
 ///   4. xh[k+1] = A0 xh[k] + e + b u
 ///   5. v += C xh[k+1] - p_ref[k+1]

@@ -23,6 +23,9 @@ struct PreviewParameters {
   double r = 1e-10;   ///< weight on the input (ZMP rate), > 0
   Eigen::Matrix3d ql = Eigen::Matrix3d::Identity();  ///< observer state weight, symmetric PSD
   Eigen::Matrix2d ro = Eigen::Matrix2d::Identity();  ///< observer measurement weight, SPD
+  /// Observer measurement weight of a measured CoM velocity, > 0: the third output of the
+  /// observer that PreviewGains::l_velocity is computed for (an rstep addition).
+  double rv = 1000.0;
   /// The model's discretisation: the paper's Euler step (4) (default, reproduces the published
   /// example) or the exact one (the walking engine's default: no model error on a real LIPM).
   LipmDiscretization discretization = LipmDiscretization::kEuler;
@@ -45,6 +48,9 @@ struct PreviewGains {
   Eigen::RowVector3d gx;          ///< state gain Gx
   Eigen::VectorXd gd;             ///< preview gains Gd_1..Gd_N (gd[j-1] = Gd_j)
   Eigen::Matrix<double, 3, 2> l;  ///< observer gain L
+  /// Observer gain for the measurement (c, c', p), Cm = I, weights (ro_cc, rv, ro_pp) (an rstep
+  /// addition: a measured CoM velocity as a third output; e = l_velocity (y - xh)).
+  Eigen::Matrix3d l_velocity;
   /// Step-modification gains: row (t0 - 2) is Ge(t0), t0 = 2..N+1 (N rows).
   Eigen::Matrix<double, Eigen::Dynamic, 3> ge_table;
 

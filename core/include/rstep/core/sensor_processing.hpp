@@ -14,6 +14,9 @@
 //   support foot's sole origin (the paper's Fig. 1; midpoint of the loaded feet in double
 //   support) or the ground point under the target CoM (the authors' robot code: "under the
 //   torso"), see ComPivot.
+// - Measured CoM velocity (an rstep addition, for engine.feedback = velocity): the rate of the
+//   tilted CoM relative to the target, R(phi) (w x (c_target - q)) with the gyro's roll and pitch
+//   rates w, added to this frame's target velocity (delayed like the CoM).
 // - Delay: the sensors describe the robot d frames ago (d = delay_frames, about 3 on the Nao).
 //   Both measurements are therefore compared with the targets of d frames earlier (a ring
 //   buffer of past targets), and the difference is applied to this frame's target:
@@ -88,6 +91,8 @@ struct SensorParameters {
   /// k-d), time constants [s], >= 0; 0: off (the paper). An rstep addition (docs/sensors.md).
   double com_filter_time = 0.0;
   double zmp_filter_time = 0.0;
+  /// The same for the measured CoM velocity's residual (the gyro's part), [s], >= 0; 0: off.
+  double velocity_filter_time = 0.0;
   double control_period = 0.01;                    ///< [s], > 0 (timestamp fallback)
   double max_joint_angle = std::numbers::pi;       ///< [rad], > 0
   double max_body_angle = 0.5 * std::numbers::pi;  ///< [rad], in (0, pi]; beyond: lying down
@@ -107,6 +112,8 @@ struct SensorContext {
   std::array<bool, kSideCount> loaded{true, true};               ///< should carry weight, by Side
   Eigen::Vector3d target_com_world{0.0, 0.0, 0.26};              ///< this frame's target CoM [m]
   Eigen::Vector2d expected_zmp_world = Eigen::Vector2d::Zero();  ///< this frame's ZMP [m]
+  /// This frame's target CoM velocity [m/s] (for the measured CoM velocity).
+  Eigen::Vector2d target_com_velocity_world = Eigen::Vector2d::Zero();
 };
 
 /// Flags of one frame (bit set = it happened).
@@ -142,6 +149,12 @@ struct MeasuredState {
   Eigen::Vector2d zmp_world = Eigen::Vector2d::Zero();  ///< delay-compensated ZMP [m]
   bool com_valid = false;
   bool zmp_valid = false;
+  /// Delay-compensated CoM velocity [m/s] (an rstep addition): this frame's target velocity
+  /// plus the rate at which the body tilt of frame k-d moves the tilted CoM, from the gyro:
+  /// R(phi) (w x (c_target - q)), w = (w_roll, w_pitch, 0) (the yaw rate is the plan's).
+  /// Valid when the gyro, the body angles and the context are.
+  Eigen::Vector2d com_velocity_world = Eigen::Vector2d::Zero();
+  bool com_velocity_valid = false;
   Eigen::Vector3d com_tilted_world = Eigen::Vector3d::Zero();  ///< c_tilt of frame k-d [m]
   Eigen::Vector2d cop_world = Eigen::Vector2d::Zero();         ///< raw CoP (of frame k-d) [m]
   std::array<double, kSideCount> foot_load{};            ///< sum of valid FSRs [N] (0 if invalid)
@@ -209,6 +222,8 @@ class SensorProcessor {
   Eigen::Vector2d zmp_residual_ = Eigen::Vector2d::Zero();  ///< filtered [m]
   bool have_com_residual_ = false;
   bool have_zmp_residual_ = false;
+  Eigen::Vector2d velocity_residual_ = Eigen::Vector2d::Zero();  ///< filtered [m/s]
+  bool have_velocity_residual_ = false;
 };
 
 }  // namespace rstep

@@ -98,6 +98,11 @@ enum class FeedbackStructure : std::uint8_t {
   /// error's correction L (c_meas - c, 0) only moves steps, and enters the observer in the
   /// share of it that a step absorbed.
   kAuthors,
+  /// rstep's: eq. (8) with a third measurement, the CoM velocity from the gyro
+  /// (MeasuredState::com_velocity_world), through the observer gain L_v of Cm = I
+  /// (PreviewGains::l_velocity, weight preview.rv): a push shows in e within the sensor delay
+  /// instead of after the tilt has built up a position error.
+  kVelocity,
 };
 
 /// Why the fall guard stopped the engine (EngineSignals::fall).
@@ -223,9 +228,12 @@ struct EngineSignals {
   Eigen::Vector2d com_observed = Eigen::Vector2d::Zero();           ///< c of xh[k] [m]
   Eigen::Vector2d com_velocity_observed = Eigen::Vector2d::Zero();  ///< c' of xh[k] [m/s]
   Eigen::Vector2d com_measured = Eigen::Vector2d::Zero();           ///< delay-compensated [m]
-  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();             ///< xh[k+1] c, and zc' [m]
-  std::array<Eigen::Vector3d, 2> observer_error{};                  ///< e[k] per axis (x, y)
-  Eigen::Vector2d integrated_error = Eigen::Vector2d::Zero();       ///< v[k+1] of eq. (5) [m]
+  /// Delay-compensated, from the gyro (MeasuredState::com_velocity_world) [m/s].
+  Eigen::Vector2d com_velocity_measured = Eigen::Vector2d::Zero();
+  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();           ///< xh[k+1] c, and zc' [m]
+  Eigen::Vector2d com_target_velocity = Eigen::Vector2d::Zero();  ///< c' of xh[k+1] [m/s]
+  std::array<Eigen::Vector3d, 2> observer_error{};                ///< e[k] per axis (x, y)
+  Eigen::Vector2d integrated_error = Eigen::Vector2d::Zero();     ///< v[k+1] of eq. (5) [m]
   std::array<bool, 2> zmp_held{};  ///< the ZMP of the axis was held at the polygon's edge
   bool measurement_used = false;   ///< the observer was fed this frame (at least one channel)
 

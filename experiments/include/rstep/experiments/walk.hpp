@@ -30,8 +30,9 @@ struct WalkOptions {
   bool reactive = true;           ///< false switches Algorithm 1 off (whatever the parameters say)
   bool observer = true;    ///< false runs the observer open loop (whatever the parameters say)
   std::uint64_t seed = 1;  ///< plant noise
-  Eigen::Vector2d com_noise_std = Eigen::Vector2d::Zero();  ///< [m]
-  Eigen::Vector2d zmp_noise_std = Eigen::Vector2d::Zero();  ///< [m]
+  Eigen::Vector2d com_noise_std = Eigen::Vector2d::Zero();   ///< [m]
+  Eigen::Vector2d zmp_noise_std = Eigen::Vector2d::Zero();   ///< [m]
+  Eigen::Vector2d gyro_noise_std = Eigen::Vector2d::Zero();  ///< roll, pitch rates [rad/s]
   int delay_frames = 0;  ///< plant sensor delay, compensated by the engine (sensors.delay_frames)
   double after_fall = 1.0;  ///< the run goes on this long after a fall [s], [0, 60]
   bool log = true;          ///< keep the per-frame rows (false: the summary and footsteps only)

@@ -77,7 +77,9 @@ struct LipmPlantParameters {
   double mass = 5.3054;                                     ///< M [kg], > 0 (nao.md total)
   Eigen::Vector2d com_noise_std = Eigen::Vector2d::Zero();  ///< [m], >= 0
   Eigen::Vector2d zmp_noise_std = Eigen::Vector2d::Zero();  ///< [m], >= 0
-  int delay_frames = 0;                                     ///< d, 0..kMaxDelay
+  /// Noise of the gyroscope's (roll, pitch) rates that LipmRobot reports [rad/s], >= 0.
+  Eigen::Vector2d gyro_noise_std = Eigen::Vector2d::Zero();
+  int delay_frames = 0;  ///< d, 0..kMaxDelay
   std::uint64_t seed = 1;
   FallCriterion fall_criterion = FallCriterion::kEither;
   double zmp_tolerance = 0.005;  ///< [m], >= 0
@@ -90,8 +92,12 @@ std::optional<Error> validate(const Push& push, int index);
 
 /// What the plant's sensors report for a frame.
 struct PlantMeasurement {
-  Eigen::Vector2d com_world = Eigen::Vector2d::Zero();  ///< [m], delayed and noisy
-  Eigen::Vector2d zmp_world = Eigen::Vector2d::Zero();  ///< [m], delayed and noisy
+  Eigen::Vector2d com_world = Eigen::Vector2d::Zero();           ///< [m], delayed and noisy
+  Eigen::Vector2d zmp_world = Eigen::Vector2d::Zero();           ///< [m], delayed and noisy
+  Eigen::Vector2d com_exact_world = Eigen::Vector2d::Zero();     ///< [m], delayed, no noise
+  Eigen::Vector2d com_velocity_world = Eigen::Vector2d::Zero();  ///< [m/s], delayed, no noise
+  /// This frame's gyroscope noise, (roll, pitch) [rad/s] (gyro_noise_std; 0 without).
+  Eigen::Vector2d gyro_noise = Eigen::Vector2d::Zero();
 };
 
 enum class FallReason : std::uint8_t { kNone, kZmpOutside, kCapturePointOutside };
@@ -166,6 +172,7 @@ class LipmPlant {
   struct Sample {
     Eigen::Vector2d com = Eigen::Vector2d::Zero();
     Eigen::Vector2d zmp = Eigen::Vector2d::Zero();
+    Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
   };
   std::array<Sample, LipmPlantParameters::kMaxDelay + 1> delay_line_{};
   int delay_next_ = 0;

@@ -20,7 +20,9 @@
 //     that their centre of pressure is the LIPM's ZMP (the least-norm weights around equal
 //     shares; a ZMP outside the FSRs' hull is moved onto it).
 //   - joint angles: the last command (position-controlled joints that follow exactly);
-//     accelerometer (0, 0, g) rotated into the torso; gyro from the change of the body angles.
+//     accelerometer (0, 0, g) rotated into the torso; gyro: the roll and pitch rates that move
+//     the CoM relative to the target by the LIPM's velocity residual (noise-free, delayed like
+//     the rest), plus the plant's gyro_noise_std.
 // The plant's delay and noise (LipmPlantParameters) apply: the SensorFrame of frame k describes
 // frame k - d. Deterministic for a seed. Allocation-free after create().
 #pragma once
@@ -67,6 +69,7 @@ class LipmRobot {
     std::array<FootPose, kSideCount> foot{};
     std::array<bool, kSideCount> loaded{true, true};
     Eigen::Vector3d com_target = Eigen::Vector3d::Zero();
+    Eigen::Vector2d com_target_velocity = Eigen::Vector2d::Zero();
   };
   void record(const WalkingEngine& engine) noexcept;
   void synthesize(const JointAngles& joints) noexcept;
@@ -81,7 +84,6 @@ class LipmRobot {
   int history_count_ = 0;
   std::array<Eigen::Vector2d, kMaxHullInput + 1> polygon_{};
   int polygon_count_ = 0;
-  Eigen::Vector2d last_body_angle_ = Eigen::Vector2d::Zero();
   SensorFrame sensors_;
 };
 
