@@ -393,8 +393,8 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 
   // The same envelope with sensor noise and delay, with the parameter set for it.
   stage(6, count,
-        "push-recovery envelope on the LIPM robot with 1 mm / 2 mm of noise and 3 frames of "
-        "delay (data/engine/lipm_noise.yaml)");
+        "push-recovery envelope on the LIPM robot with 1 mm / 2 mm / 0.0035 rad/s of noise and "
+        "3 frames of delay (data/engine/lipm_noise.yaml)");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);
@@ -404,25 +404,29 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     options.jobs = jobs;
     options.parameters_source = "`data/engine/lipm_noise.yaml`";
     auto configurations =
-        ex::parseConfigurations("reactive,no_reactive,capture_point", "configurations");
+        ex::parseConfigurations("reactive,no_reactive,capture_point,velocity", "configurations");
     if (!configurations) return fail(app, configurations.error(), kExitFailure);
     options.configurations = *configurations;
     ex::WalkOptions walk;
     walk.com_noise_std.setConstant(0.001);
     walk.zmp_noise_std.setConstant(0.002);
+    walk.gyro_noise_std.setConstant(0.0035);
     walk.delay_frames = 3;
     const ex::EnvelopePlant plant = ex::lipmEnvelopePlant(*robot, *parameters, walk);
     if (const int code = reportEnvelopeDemo(
             app, md, plant, options, "Push-recovery envelope on the LIPM robot with sensor noise",
             "envelope-lipm-noise",
             "`rstep experiment envelope --plant lipm --config data/engine/lipm_noise.yaml "
-            "--com-noise 0.001 --zmp-noise 0.002 --delay 3 --configurations "
-            "reactive,no_reactive,capture_point`: the campaign above with 1 mm of CoM and 2 mm of "
-            "ZMP measurement noise and 3 frames of sensor delay, with the parameter set for a "
-            "noisy robot (observer measurement weights 30, Algorithm 1's bounds 20 cm / 15 cm; "
-            "with the defaults every configuration falls undisturbed). Here reactive stepping "
-            "saves the robot: from the front it survives 2.8 times the impulse it survives "
-            "without (docs/engine.md, \"Sensor noise on the LIPM robot\").",
+            "--com-noise 0.001 --zmp-noise 0.002 --gyro-noise 0.0035 --delay 3 --configurations "
+            "reactive,no_reactive,capture_point,velocity`: the campaign above with 1 mm of CoM, "
+            "2 mm of ZMP and 0.0035 rad/s of gyro noise and 3 frames of sensor delay, with the "
+            "parameter set for a noisy robot (observer measurement weights 30, Algorithm 1's "
+            "bounds 20 cm / 15 cm; with the defaults every configuration falls undisturbed). Here "
+            "reactive stepping saves the robot: from the front it survives 2.8 times the impulse "
+            "it survives without (docs/engine.md, \"Sensor noise on the LIPM robot\"). "
+            "`velocity` is rstep's feedback structure: the gyro's CoM velocity as a third "
+            "observer output, with Algorithm 1; it raises the median threshold by 0.4 to 0.8 N s "
+            "in every direction (docs/engine.md, \"A measured CoM velocity\").",
             dir, gnuplot)) {
       return code;
     }

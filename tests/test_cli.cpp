@@ -266,7 +266,7 @@ TEST(CliDemo, WritesTheReportWithProgress) {
             std::string::npos);
   const std::vector<std::string> noisy =
       lines(readFile(dir / "envelope-lipm-noise" / "envelope.csv"));
-  EXPECT_EQ(noisy.size(), 1u + 3u * 8u * 10u);
+  EXPECT_EQ(noisy.size(), 1u + 4u * 8u * 10u);
   std::map<std::string, double> front;  // sum of the thresholds at 180 deg, by configuration
   for (std::size_t i = 1; i < noisy.size(); ++i) {
     std::vector<std::string> f;
@@ -275,6 +275,8 @@ TEST(CliDemo, WritesTheReportWithProgress) {
     if (f.size() > 7 && f[1] == "180") front[f[0]] += std::stod(f[7]);
   }
   EXPECT_GT(front["reactive"], 1.5 * front["no_reactive"]);
+  // The gyro's CoM velocity (engine.feedback: velocity) raises them by a quarter (1.27 times).
+  EXPECT_GT(front["velocity"], 1.15 * front["reactive"]);
 #ifdef RSTEP_HAVE_MUJOCO
   // One push trial on the MuJoCo Nao with and one without reactive stepping.
   EXPECT_TRUE(

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "rstep/core/dare.hpp"
 #include "rstep/core/preview_gains.hpp"
 #include "test_support.hpp"
 
@@ -88,6 +89,41 @@ TEST(Gains, Nao2012ClosedLoopsAreStableAndSolutionsAccurate) {
   const Eigen::Matrix3d ao = m.a0 - g.l * m.cm;
   EXPECT_NEAR(Eigen::EigenSolver<Eigen::Matrix3d>(ao).eigenvalues().cwiseAbs().maxCoeff(),
               g.observer_spectral_radius, 1e-12);
+}
+
+// The observer gain with the CoM velocity measured (Cm = I, weights ro and rv) solves its own
+// Riccati equation, is stable, and trusts the velocity less as rv grows; rv > 0 is required.
+TEST(Gains, VelocityObserverGainSolvesItsRiccatiEquationAndFollowsRv) {
+  PreviewParameters p;
+  p.ql = Eigen::Vector3d(1.0, 1000.0, 1.0).asDiagonal();
+  double previous = std::numeric_limits<double>::infinity();
+  Eigen::Matrix<double, 3, 2> l_paper = Eigen::Matrix<double, 3, 2>::Zero();
+  for (const double rv : {1.0, 1000.0, 1e6}) {
+    p.rv = rv;
+    auto g = computePreviewGains(p);
+    ASSERT_TRUE(g) << g.error().message();
+    const test::Lipm m = test::lipm(9.8, 0.26, 0.01);
+    // Dual DARE: X = A X A^T - A X (X + R)^-1 X A^T + Ql, L = A X (X + R)^-1 (Cm = I).
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    r(1, 1) = rv;
+    const Eigen::Matrix3d a0t = m.a0.transpose();
+    auto x = solveDare(a0t, Eigen::Matrix3d::Identity(), p.ql, r, "test");
+    ASSERT_TRUE(x);
+    EXPECT_LT((g->l_velocity - x->k.transpose()).norm(), 1e-9 * g->l_velocity.norm());
+    EXPECT_LT(test::dareResidual(a0t, Eigen::Matrix3d::Identity(), p.ql, r, x->x), 1e-10);
+    const Eigen::Matrix3d ao = m.a0 - g->l_velocity;
+    EXPECT_LT(Eigen::EigenSolver<Eigen::Matrix3d>(ao).eigenvalues().cwiseAbs().maxCoeff(), 1.0)
+        << "rv " << rv;
+    EXPECT_LT(std::abs(g->l_velocity(1, 1)), previous) << "rv " << rv;
+    previous = std::abs(g->l_velocity(1, 1));
+    // The paper's L does not depend on rv.
+    if (rv == 1.0) l_paper = g->l;
+    EXPECT_EQ(g->l, l_paper) << "rv " << rv;
+  }
+  p.rv = 0.0;
+  auto refused = computePreviewGains(p);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().parameter, "preview.rv");
 }
 
 // Gi = K It, Gx = K Ft and Gd_j = -(R + Bt^T P Bt)^-1 Bt^T (Ac^T)^(j-1) P It (section 2 with the

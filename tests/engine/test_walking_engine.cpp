@@ -216,6 +216,45 @@ TEST(WalkingEngine, WithSensorNoiseReactiveSteppingKeepsTheRobotUp) {
   }
 }
 
+TEST(WalkingEngine, VelocityFeedbackSavesTheNoisyRobotFromPushesThePapersFeedbackDoesNot) {
+  // data/engine/lipm_noise.yaml, 1 mm / 2 mm / 0.0035 rad/s of noise, 3 frames of delay:
+  // 1.95 N s from the front at three moments of the stride where the envelope's thresholds are
+  // 1.75 to 1.8 N s with the paper's feedback and 2.05 to 2.4 N s with the gyro's velocity
+  // (docs/engine.md, "A measured CoM velocity"). Without reactive stepping the velocity alone
+  // does not save it; walking in place it keeps even that robot up (the paper's falls).
+  auto loaded =
+      config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) + "/data/engine/lipm_noise.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  EngineParameters velocity = *loaded;
+  velocity.feedback = FeedbackStructure::kVelocity;
+  WalkOptions options;
+  options.com_noise_std.setConstant(0.001);
+  options.zmp_noise_std.setConstant(0.002);
+  options.gyro_noise_std.setConstant(0.0035);
+  options.delay_frames = 3;
+  const auto run = [&](const EngineParameters& parameters, WalkOptions o, bool reactive) {
+    o.reactive = reactive;
+    auto result = experiments::runLipmWalk(test::naoV5(), parameters, o);
+    EXPECT_TRUE(result) << (result ? "" : result.error().message());
+    return result ? result->summary : experiments::WalkSummary{};
+  };
+  for (const double time : {4.0, 4.2, 4.45}) {
+    WalkOptions pushed = options;
+    pushed.duration = 8.0;
+    pushed.pushes = {sim::Push{sim::PushKind::kForce, time, {-19.5, 0.0}, 0.1}};
+    const experiments::WalkSummary with = run(velocity, pushed, true);
+    EXPECT_FALSE(with.fell) << "at " << time << " s: fell at " << with.fall_time;
+    EXPECT_GE(with.modified_steps, 1);
+    EXPECT_TRUE(run(*loaded, pushed, true).fell) << "the paper's feedback, at " << time << " s";
+    EXPECT_TRUE(run(velocity, pushed, false).fell) << "no reactive stepping, at " << time << " s";
+  }
+  WalkOptions in_place = options;
+  in_place.speed.setZero();
+  in_place.duration = 20.0;
+  in_place.seed = 3;
+  EXPECT_FALSE(run(velocity, in_place, false).fell);
+}
+
 TEST(WalkingEngine, TheCapturePointBaselineLeavesAnUndisturbedWalkAlone) {
   EngineParameters parameters;
   parameters.step_adjustment = StepAdjustment::kCapturePoint;
@@ -452,6 +491,31 @@ struct ClosedLoop {
     return c;
   }
 };
+
+TEST(WalkingEngine, TheGyrosCoMVelocityIsTheLipmRobotsVelocity) {
+  // The LIPM robot's gyro reports the body rotation that moves its CoM relative to the target;
+  // the engine turns it back into a CoM velocity (MeasuredState::com_velocity_world). Walking
+  // and pushed (1 N s from the front at 2 s, the CoM velocity changing by 0.19 m/s), the
+  // measured velocity follows the LIPM's within 2 mm/s, before and after the push.
+  EngineParameters parameters;
+  parameters.feedback = FeedbackStructure::kVelocity;
+  ClosedLoop loop = ClosedLoop::make(parameters);
+  ASSERT_TRUE(loop.robot.plant().addPush(sim::Push{sim::PushKind::kImpulse, 2.0, {-1.0, 0.0}}));
+  const WalkRequest request{0.1, 0.0, 0.0, true};
+  double worst = 0.0;
+  double largest_change = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const Eigen::Vector2d before = loop.robot.plant().comVelocity();
+    loop.step(request, loop.robot.sensors());
+    const EngineSignals& s = loop.engine.signals();
+    ASSERT_FALSE(loop.robot.plant().fell()) << k;
+    // Signals of frame k measure the state the sensors showed: the plant before this advance.
+    worst = std::max(worst, (s.com_velocity_measured - before).cwiseAbs().maxCoeff());
+    largest_change = std::max(largest_change, (before - Eigen::Vector2d(0.1, 0.0)).norm());
+  }
+  EXPECT_LT(worst, 0.002);
+  EXPECT_GT(largest_change, 0.1);
+}
 
 TEST(WalkingEngine, BadSensorsNeverReachTheJoints) {
   ClosedLoop loop = ClosedLoop::make();

@@ -69,6 +69,13 @@ TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheAuthorsFeedback) {
   expectNoAllocation(parameters);
 }
 
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheVelocityFeedback) {
+  EngineParameters parameters;
+  parameters.feedback = FeedbackStructure::kVelocity;
+  parameters.sensors.velocity_filter_time = 0.05;
+  expectNoAllocation(parameters);
+}
+
 TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheSimulatedNaosParameters) {
   // data/engine/mujoco.yaml: the sole's tilt, residual filters, Algorithm 1's dead band.
   auto loaded = config::loadEngineParameters(RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml");

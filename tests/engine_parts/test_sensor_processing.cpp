@@ -50,7 +50,8 @@ SensorContext standing() {
 bool allFinite(const MeasuredState& m) {
   bool ok = m.com_world.allFinite() && m.zmp_world.allFinite() && m.com_tilted_world.allFinite() &&
             m.cop_world.allFinite() && m.body_angle.allFinite() && m.gyro_torso.allFinite() &&
-            m.accelerometer_torso.allFinite() && std::isfinite(m.timestamp);
+            m.accelerometer_torso.allFinite() && std::isfinite(m.timestamp) &&
+            m.com_velocity_world.allFinite();
   for (double q : m.joint_angles) ok = ok && std::isfinite(q);
   for (double f : m.foot_load) ok = ok && std::isfinite(f);
   return ok;
@@ -168,6 +169,39 @@ TEST(SensorProcessing, ResidualFiltersRespondToAStepAsAFirstOrderLowPass) {
   bad = SensorProcessor::create(p, test::naoFeet());
   ASSERT_FALSE(bad.hasValue());
   EXPECT_NE(bad.error().message().find("sensors.com_filter_time"), std::string::npos);
+}
+
+TEST(SensorProcessing, ComVelocityFromTheGyroAboutTheSupportFoot) {
+  // Pitching forward at w about the support foot moves the CoM forward at h w; rolling right
+  // (positive roll) moves it to -y; added to this frame's target velocity. A gyro out of range
+  // leaves the channel invalid (the target velocity, no residual).
+  SensorProcessor processor = makeProcessor(noDelay());
+  SensorContext c = standing();
+  c.loaded = {true, false};
+  c.target_com_world = {0.02, 0.05, 0.26};
+  c.target_com_velocity_world = {0.1, -0.02};
+  SensorFrame f = frameAt(0.0);
+  f.gyro_torso = {0.0, 0.4, 0.0};
+  MeasuredState m;
+  processor.process(f, c, m);
+  ASSERT_TRUE(m.com_velocity_valid);
+  EXPECT_NEAR(m.com_velocity_world.x(), 0.1 + 0.26 * 0.4, 1e-12);
+  EXPECT_NEAR(m.com_velocity_world.y(), -0.02, 1e-12);
+  f.gyro_torso = {0.3, 0.0, 5.0};  // the yaw rate is the plan's: no effect
+  processor.process(f, c, m);
+  EXPECT_NEAR(m.com_velocity_world.x(), 0.1, 1e-12);
+  EXPECT_NEAR(m.com_velocity_world.y(), -0.02 - 0.26 * 0.3, 1e-12);
+  f.gyro_torso = {kNan, 0.0, 0.0};
+  processor.process(f, c, m);
+  EXPECT_FALSE(m.com_velocity_valid);
+  EXPECT_EQ(m.com_velocity_world, c.target_com_velocity_world);
+  // A bad target velocity is a bad context: nothing measured.
+  f = frameAt(0.01);
+  c.target_com_velocity_world = {kInf, 0.0};
+  processor.process(f, c, m);
+  EXPECT_TRUE(m.has(kBadContext));
+  EXPECT_FALSE(m.com_velocity_valid);
+  EXPECT_TRUE(m.com_velocity_world.allFinite());
 }
 
 TEST(SensorProcessing, ComAboutTheGroundUnderTheCom) {
