@@ -123,6 +123,14 @@ void BM_EngineFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_EngineFrame)->ArgName("com_iterations")->Arg(1)->Arg(2);
 
+// The same replay with rstep's velocity feedback (a 3x3 observer gain, the gyro's CoM velocity).
+void BM_EngineFrameVelocityFeedback(benchmark::State& state) {
+  rstep::EngineParameters parameters = engineParameters();
+  parameters.feedback = rstep::FeedbackStructure::kVelocity;
+  timeFrames(state, parameters);
+}
+BENCHMARK(BM_EngineFrameVelocityFeedback);
+
 // The same replay with the simulated Nao's parameter set (data/engine/mujoco.yaml: the sole's
 // tilt from the leg's forward kinematics each frame, residual filters, Algorithm 1's dead band).
 void BM_EngineFrameMujocoParameters(benchmark::State& state) {
