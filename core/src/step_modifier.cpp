@@ -14,7 +14,7 @@ std::optional<Error> validate(const StepModifierParameters& p, int preview) {
   for (int axis = 0; axis < 2; ++axis) {
     const double m = p.mmax(axis);
     if (!std::isfinite(m) || m < 0) {
-      return Error{axis == 0 ? "step_modifier.mmax_x" : "step_modifier.mmax_y", formatValue(m),
+      return Error{axis == 0 ? "step_modifier.mmax[0]" : "step_modifier.mmax[1]", formatValue(m),
                    "must be finite and >= 0 (m)"};
     }
   }

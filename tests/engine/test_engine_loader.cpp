@@ -25,12 +25,15 @@ TEST(EngineLoader, DefaultFileEqualsTheLibraryDefaults) {
   EXPECT_EQ(p.preview.r, d.preview.r);
   EXPECT_EQ(p.preview.ql, d.preview.ql);
   EXPECT_EQ(p.preview.ro, d.preview.ro);
+  EXPECT_EQ(p.preview.rv, d.preview.rv);
+  EXPECT_EQ(p.preview.dt, d.preview.dt);
   EXPECT_EQ(p.preview.discretization, d.preview.discretization);
   EXPECT_EQ(p.modifier.enabled, d.modifier.enabled);
   EXPECT_EQ(p.modifier.kmax, d.modifier.kmax);
   EXPECT_EQ(p.modifier.mmax, d.modifier.mmax);
   EXPECT_EQ(p.modifier.min_lead, d.modifier.min_lead);
   EXPECT_EQ(p.modifier.max_lead, d.modifier.max_lead);
+  EXPECT_EQ(p.modifier.dead_band, d.modifier.dead_band);
   const WalkingParameters& w = p.walking;
   const WalkingParameters& dw = d.walking;
   for (auto [a, b] : {std::pair{w.step_duration, dw.step_duration},
@@ -51,16 +54,48 @@ TEST(EngineLoader, DefaultFileEqualsTheLibraryDefaults) {
                       {w.zmp_margin, dw.zmp_margin},
                       {w.zmp_x_travel_max, dw.zmp_x_travel_max},
                       {w.zmp_y_transfer, dw.zmp_y_transfer},
-                      {w.veto_margin, dw.veto_margin}}) {
+                      {w.veto_margin, dw.veto_margin},
+                      {w.frame_period, dw.frame_period},
+                      {w.start_duration, dw.start_duration},
+                      {w.stop_duration, dw.stop_duration},
+                      {w.max_accel_sideways, dw.max_accel_sideways},
+                      {w.max_accel_turn, dw.max_accel_turn},
+                      {w.zmp_x_offset, dw.zmp_x_offset},
+                      {w.zmp_y_peak, dw.zmp_y_peak}}) {
     EXPECT_EQ(a, b);
   }
   EXPECT_EQ(p.swing.forward_fractions, d.swing.forward_fractions);
   EXPECT_EQ(p.swing.height_fractions, d.swing.height_fractions);
+  EXPECT_EQ(p.swing.apex_is_step_height, d.swing.apex_is_step_height);
+  EXPECT_EQ(p.swing.ramp_fraction, d.swing.ramp_fraction);
   EXPECT_EQ(p.orientation.gamma1, d.orientation.gamma1);
   EXPECT_EQ(p.orientation.gamma2, d.orientation.gamma2);
   EXPECT_EQ(p.sensors.delay_frames, d.sensors.delay_frames);
   EXPECT_EQ(p.sensors.max_angular_velocity, d.sensors.max_angular_velocity);
   EXPECT_EQ(p.sensors.max_acceleration, d.sensors.max_acceleration);
+  EXPECT_EQ(p.sensors.pivot, d.sensors.pivot);
+  EXPECT_EQ(p.sensors.tilt_source, d.sensors.tilt_source);
+  EXPECT_EQ(p.sensors.com_filter_time, d.sensors.com_filter_time);
+  EXPECT_EQ(p.sensors.zmp_filter_time, d.sensors.zmp_filter_time);
+  EXPECT_EQ(p.sensors.velocity_filter_time, d.sensors.velocity_filter_time);
+  EXPECT_EQ(p.sensors.control_period, d.sensors.control_period);
+  EXPECT_EQ(p.sensors.max_joint_angle, d.sensors.max_joint_angle);
+  EXPECT_EQ(p.sensors.max_body_angle, d.sensors.max_body_angle);
+  EXPECT_EQ(p.sensors.max_hold_frames, d.sensors.max_hold_frames);
+  EXPECT_EQ(p.sensors.max_fsr_force, d.sensors.max_fsr_force);
+  EXPECT_EQ(p.sensors.min_foot_load, d.sensors.min_foot_load);
+  EXPECT_EQ(p.arms.shoulder_pitch, d.arms.shoulder_pitch);
+  EXPECT_EQ(p.arms.shoulder_roll, d.arms.shoulder_roll);
+  EXPECT_EQ(p.arms.elbow_yaw, d.arms.elbow_yaw);
+  EXPECT_EQ(p.arms.wrist_yaw, d.arms.wrist_yaw);
+  EXPECT_EQ(p.observer_feedback, d.observer_feedback);
+  EXPECT_EQ(p.orientation_control, d.orientation_control);
+  EXPECT_EQ(p.ik_veto, d.ik_veto);
+  EXPECT_EQ(p.step_adjustment, d.step_adjustment);
+  EXPECT_EQ(p.feedback, d.feedback);
+  EXPECT_EQ(p.authors_zmp_ratio, d.authors_zmp_ratio);
+  EXPECT_EQ(p.torso_pitch, d.torso_pitch);
+  EXPECT_EQ(p.horizon_margin, d.horizon_margin);
   EXPECT_EQ(p.arms.swing_gain, d.arms.swing_gain);
   EXPECT_EQ(p.arms.elbow_roll, d.arms.elbow_roll);
   EXPECT_EQ(p.com_iterations, d.com_iterations);

@@ -3,12 +3,16 @@
 //
 // Layout: one map per part, keys named as the struct fields (the dotted key is the name errors
 // print, e.g. "walking.step_duration"):
-//   preview: g, zc, dt, preview, qe, qx, r, ql (3 diagonal entries), ro (2), discretization
-//   step_modifier: enabled, kmax, mmax (x, y), min_lead, max_lead
+//   preview: g, zc, dt, preview, qe, qx, r, ql (3 diagonal entries), ro (2), rv,
+//            discretization
+//   step_modifier: enabled, kmax, mmax (x, y), min_lead, max_lead, dead_band
 //   walking: every WalkingParameters field (the foot outline comes from the robot description)
 //   swing: forward_fractions (5), height_fractions (5), apex_is_step_height, ramp_fraction
 //   orientation: gamma1, gamma2
-//   sensors: delay_frames, pivot (support_foot | under_com), control_period, max_* and min_*
+//   sensors: delay_frames, pivot (support_foot | under_com), tilt_source (torso |
+//            support_sole), com_filter_time, zmp_filter_time, velocity_filter_time,
+//            control_period, max_joint_angle, max_body_angle, max_hold_frames,
+//            max_angular_velocity, max_acceleration, max_fsr_force, min_foot_load
 //   arms: shoulder_pitch, shoulder_roll, elbow_yaw, elbow_roll, wrist_yaw, swing_gain
 //   fall: enabled, max_tilt, max_com_distance (the fall guard)
 //   engine: observer_feedback, orientation_control, ik_veto, saturate_observed_zmp,
