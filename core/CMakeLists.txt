@@ -3,6 +3,7 @@
 add_library(rstep_core
   src/axis_controller.cpp
   src/dare.cpp
+  src/delay_compensation.cpp
   src/expected.cpp
   src/lipm.cpp
   src/nao_kinematics.cpp

@@ -9,6 +9,7 @@
 #include <span>
 #include <utility>
 
+#include "rstep/core/delay_compensation.hpp"
 #include "rstep/core/polygon.hpp"
 
 namespace rstep {
@@ -154,14 +155,10 @@ struct WalkingEngine::Impl {
   std::int64_t next_reference_frame = 1;                  // next p_ref sample to push
   std::int64_t swing_step_id = -1;                        // entry whose swing `swing` carries out
   Eigen::Vector2d last_amount = Eigen::Vector2d::Zero();  // probe for the vetoes
-  // Delayed measurements: the observer corrections of the last d frames (per axis, newest at
-  // corrections_next - 1) and A0^-i, i = 1..d (see step 3).
-  std::array<std::array<Eigen::Vector3d, SensorParameters::kMaxDelay>, 2> corrections{};
-  int corrections_next = 0;
+  DelayCompensation delay;  // the observer's corrections since the sensors' frame
   // feedback = authors: this frame's share of the CoM correction that steps absorbed.
   std::array<Eigen::Vector3d, 2> absorbed{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   FallCause fallen = FallCause::kNone;  // latched by the fall guard until reset()
-  std::array<Eigen::Matrix3d, SensorParameters::kMaxDelay + 1> a0_inverse_powers{};
   struct StepSum {
     std::int64_t id = -1;
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -179,8 +176,42 @@ struct WalkingEngine::Impl {
   EngineSignals signals;
   JointCommand command;
 
+  /// What the stages of one frame hand on to each other (fixed size, on the stack).
+  struct FrameScratch {
+    std::int64_t k = 0;                            // this frame
+    std::int64_t next = 0;                         // the command's frame, k + 1
+    std::array<AxisMeasurement, 2> measurement{};  // y of eq. (8), delay compensated
+    bool use_measurement = false;
+    Stance stance;                            // of frame k + 1
+    std::array<FootPose, kSideCount> foot{};  // commanded soles (planned, upright)
+    FootPose swing_target;
+    bool in_air = false;
+    std::array<Eigen::Vector2d, 9> hull{};  // support polygon of frame k + 1
+    int hull_count = 0;
+    OrientationOutput orientation;
+    std::array<Eigen::Isometry3d, kSideCount> sole_world{};  // with the orientation control
+    Eigen::Vector3d com_target = Eigen::Vector3d::Zero();    // xh[k+1] c, zc'
+    double yaw = 0;                                          // torso heading
+    Eigen::Vector3d torso = Eigen::Vector3d::Zero();         // commanded torso origin
+    bool ok = false;                                         // joints solved and finite
+    [[nodiscard]] std::span<const Eigen::Vector2d> polygon() const noexcept {
+      return {hull.data(), static_cast<std::size_t>(hull_count)};
+    }
+  };
+
   void reset(const Pose2& centre) noexcept;
+  /// One frame: the stages below, in this order.
   void step(const WalkRequest& request, const SensorFrame& sensor_frame) noexcept;
+  void holdFallen() noexcept;  ///< after the fall guard tripped: the last command stands
+  void planFrame(const WalkRequest& request, FrameScratch& s) noexcept;     ///< steps, p_ref
+  void measure(const SensorFrame& sensor_frame, FrameScratch& s) noexcept;  ///< y of eq. (8)
+  void control(FrameScratch& s) noexcept;    ///< eq. (5), (8), Algorithm 1 or the engine's rule
+  void placeFeet(FrameScratch& s) noexcept;  ///< stance of k + 1, swing foot
+  void holdZmp(FrameScratch& s) noexcept;    ///< ZMP hold, anti-windup, corrections recorded
+  void orient(FrameScratch& s) noexcept;     ///< section V-C, sole poses, target CoM
+  void guardFall(const FrameScratch& s) noexcept;  ///< the fall guard
+  void solveJoints(FrameScratch& s) noexcept;      ///< section V-D and the IK
+  void publish(const FrameScratch& s) noexcept;    ///< next frame's context, the signals
 
   /// Joint angles for sole poses (world) and a target CoM (world), torso heading `yaw`;
   /// updates com_in_torso. Returns the leg IK results.
@@ -299,16 +330,8 @@ JointAngles WalkingEngine::standingPose() const noexcept {
 void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
   const EngineParameters& p = parameters;
   frame = 0;
-  for (auto& axis : corrections) axis.fill(Eigen::Vector3d::Zero());
-  corrections_next = 0;
+  delay.initialize(controller.gains().model.a0, p.sensors.delay_frames);
   fallen = FallCause::kNone;
-  {
-    const Eigen::Matrix3d a0_inverse = controller.gains().model.a0.inverse();
-    a0_inverse_powers[0].setIdentity();
-    for (std::size_t i = 1; i < a0_inverse_powers.size(); ++i) {
-      a0_inverse_powers[i] = a0_inverse * a0_inverse_powers[i - 1];
-    }
-  }
   swing_step_id = -1;
   last_amount.setZero();
   modified.fill(StepSum{});
@@ -624,34 +647,53 @@ void WalkingEngine::Impl::applyDecision(const Decision& decision) noexcept {
 
 void WalkingEngine::Impl::step(const WalkRequest& request,
                                const SensorFrame& sensor_frame) noexcept {
-  const EngineParameters& p = parameters;
-  const std::int64_t k = frame;
-  const double dt = p.preview.dt;
   if (fallen != FallCause::kNone) {
-    // The fall guard tripped: the last command stands, nothing else runs (bounded, no state
-    // that could diverge). The other signals are those of the frame it tripped.
-    signals.frame = k;
-    signals.time = static_cast<double>(k) * dt;
-    signals.flags = kEngineFallen;
-    signals.modification_count = 0;
-    command.flags = kEngineFallen;
-    frame = k + 1;
+    holdFallen();
     return;
   }
+  FrameScratch s;
+  s.k = frame;
+  s.next = frame + 1;
   signals.flags = kEngineOk;
   signals.zmp_held = {};
+  planFrame(request, s);
+  measure(sensor_frame, s);
+  control(s);
+  placeFeet(s);
+  holdZmp(s);
+  orient(s);
+  guardFall(s);
+  solveJoints(s);
+  publish(s);
+  frame = s.next;
+}
 
-  // 1. Footsteps, 2. the newest reference sample.
-  plan.update(k, request);
-  while (next_reference_frame <= k + p.preview.preview) {
+void WalkingEngine::Impl::holdFallen() noexcept {
+  // The fall guard tripped: the last command stands, nothing else runs (bounded, no state
+  // that could diverge). The other signals are those of the frame it tripped.
+  signals.frame = frame;
+  signals.time = static_cast<double>(frame) * parameters.preview.dt;
+  signals.flags = kEngineFallen;
+  signals.modification_count = 0;
+  command.flags = kEngineFallen;
+  ++frame;
+}
+
+void WalkingEngine::Impl::planFrame(const WalkRequest& request, FrameScratch& s) noexcept {
+  // Footsteps until k + N + margin, then the newest reference samples p_ref[..k+N].
+  plan.update(s.k, request);
+  while (next_reference_frame <= s.k + parameters.preview.preview) {
     const Eigen::Vector2d r = zmp.referenceAt(plan, next_reference_frame);
     if (!controller.pushReference(r.x(), r.y())) break;
     ++next_reference_frame;
   }
+}
 
-  // 3. Sensors: compared with what was commanded for this frame.
-  // The IMU's angles (and the sole's tilt) are about the torso's axes; the processor and the
-  // orientation controller rotate about the world's: turn them by the torso's heading.
+void WalkingEngine::Impl::measure(const SensorFrame& sensor_frame, FrameScratch& s) noexcept {
+  const EngineParameters& p = parameters;
+  // Compared with what was commanded for this frame. The IMU's angles (and the sole's tilt)
+  // and rates are about the torso's axes; the processor and the orientation controller rotate
+  // about the world's: turn them by the torso's heading.
   {
     SensorFrame tilted = sensor_frame;
     if (p.sensors.tilt_source == TiltSource::kSupportSole) {
@@ -667,39 +709,29 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   // A CoP without a foot that should carry weight is biased towards the other foot: the
   // observer is better off without it (open loop on the ZMP channel this frame).
   if (measured.has(kZmpPartial)) measured.zmp_valid = false;
-  std::array<AxisMeasurement, 2> measurement{};
-  const bool use_measurement = p.observer_feedback && (measured.com_valid || measured.zmp_valid);
-  const int d = p.sensors.delay_frames;
+  s.use_measurement = p.observer_feedback && (measured.com_valid || measured.zmp_valid);
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Vector3d& xh = controller.axis(axis).observedState();
-    AxisMeasurement& y = measurement[static_cast<std::size_t>(axis)];
+    AxisMeasurement& y = s.measurement[static_cast<std::size_t>(axis)];
     y = measured.axisMeasurement(axis, xh(0), xh(2));
     if (p.feedback == FeedbackStructure::kVelocity) {
       y.has_velocity = true;
       y.com_velocity = measured.com_velocity_valid ? measured.com_velocity_world(axis) : xh(1);
     }
-    // The sensors describe frame k - d; the processor compared them with the estimate that
-    // frame had then (y = Cm xh[k] + y_raw[k-d] - Cm xh[k-d]). The corrections applied since
-    // (e of frames k-d .. k-1) already contain part of what y_raw shows: compare with the
-    // corrected estimate of frame k-d instead, xh[k-d] + sum_j A0^-(j+1-k+d) e_j, or every
-    // correction is counted d + 1 times and the delayed loop oscillates.
-    if (d > 0) {
-      Eigen::Vector3d since = Eigen::Vector3d::Zero();
-      for (int i = 1; i <= d; ++i) {  // e_{k-i} moved xh[k-i+1]: back to k-d is d - i + 1 steps
-        const int slot =
-            (corrections_next - i + 2 * SensorParameters::kMaxDelay) % SensorParameters::kMaxDelay;
-        since += a0_inverse_powers[static_cast<std::size_t>(d - i + 1)] *
-                 corrections[static_cast<std::size_t>(axis)][static_cast<std::size_t>(slot)];
-      }
-      if (measured.com_valid) y.com -= since(0);
-      if (measured.zmp_valid) y.zmp -= since(2);
-      if (measured.com_velocity_valid) y.com_velocity -= since(1);
-    }
+    // The sensors describe frame k - d: compare with the corrected estimate of that frame.
+    const Eigen::Vector3d since = delay.since(axis);
+    if (measured.com_valid) y.com -= since(0);
+    if (measured.zmp_valid) y.zmp -= since(2);
+    if (measured.com_velocity_valid) y.com_velocity -= since(1);
   }
+}
 
-  // 4. Algorithm 1's inputs with vetoes, 5. controller and observer, modifications.
+void WalkingEngine::Impl::control(FrameScratch& s) noexcept {
+  // Algorithm 1's inputs with vetoes, then eq. (5) and (8) on both axes, then the
+  // modifications: Algorithm 1's inside the controller, or the engine's own rule.
+  const EngineParameters& p = parameters;
   const int count = plan.plannedSteps(planned, last_amount);
-  const std::array<AxisMeasurement, 2>* y = use_measurement ? &measurement : nullptr;
+  const std::array<AxisMeasurement, 2>* y = s.use_measurement ? &s.measurement : nullptr;
   const bool authors = p.feedback == FeedbackStructure::kAuthors;
   // The step adjustment's error: the paper's e (both channels), the authors' CoM channel.
   const std::array<Eigen::Vector3d, 2> e_step = innovationCorrections(y, true, !authors);
@@ -708,7 +740,7 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     // The observer sees only the scaled ZMP error (its CoM input is its own estimate).
     for (int axis = 0; axis < 2; ++axis) {
       const Eigen::Vector3d& xh = controller.axis(axis).observedState();
-      AxisMeasurement& ya = measurement[static_cast<std::size_t>(axis)];
+      AxisMeasurement& ya = s.measurement[static_cast<std::size_t>(axis)];
       ya.com = xh(0);
       ya.zmp = xh(2) + p.authors_zmp_ratio * (ya.zmp - xh(2));
     }
@@ -729,50 +761,51 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
       authorsStepAdjustment(count, e_step);
     }
   }
+}
 
-  // The command is for frame k + 1.
-  const std::int64_t next = k + 1;
-  const Stance stance = plan.stanceAt(next);
-  const Eigen::Vector2d body_angle =
-      p.orientation_control ? measured.body_angle : Eigen::Vector2d::Zero();
-
-  // 6. Swing leg.
-  std::array<FootPose, kSideCount> foot{footOnGround(stance.left_world),
-                                        footOnGround(stance.right_world)};
-  FootPose swing_target;
-  const bool in_air = stance.phase == Phase::kSingleSupport && stance.step != nullptr;
-  if (in_air) {
-    const Footstep& e = *stance.step;
-    const Side swing_side = other(e.side);
-    swing_target = footOnGround(stance.swing_target_world);
-    const double duration = static_cast<double>(e.end_frame - e.ss_begin_frame) * dt;
-    if (swing_step_id != e.id) {
-      swing.start(footOnGround(e.other_world), swing_target, p.walking.step_height, duration);
-      swing_step_id = e.id;
-    } else if ((swing.landing().position_world - swing_target.position_world).norm() > 1e-9 ||
-               std::abs(swing.landing().yaw_world - swing_target.yaw_world) > 1e-9) {
-      const double t_now = static_cast<double>(k - e.ss_begin_frame) * dt;
-      if (swing.replan(std::max(0.0, t_now), swing_target)) signals.flags |= kEngineSwingReplanned;
-    }
-    const SwingSample sample = swing.evaluate(static_cast<double>(next - e.ss_begin_frame) * dt);
-    foot[index(swing_side)].position_world = sample.position_world;
-    foot[index(swing_side)].yaw_world = sample.yaw_world;
-  } else {
+void WalkingEngine::Impl::placeFeet(FrameScratch& s) noexcept {
+  // The stance of frame k + 1 (the command's frame); the swing foot on a B-spline from
+  // lift-off to the landing point, replanned (continuous) when the landing point moved.
+  const double dt = parameters.preview.dt;
+  s.stance = plan.stanceAt(s.next);
+  const Stance& stance = s.stance;
+  s.foot = {footOnGround(stance.left_world), footOnGround(stance.right_world)};
+  s.in_air = stance.phase == Phase::kSingleSupport && stance.step != nullptr;
+  if (!s.in_air) {
     swing_step_id = -1;
+    return;
   }
+  const Footstep& e = *stance.step;
+  const Side swing_side = other(e.side);
+  s.swing_target = footOnGround(stance.swing_target_world);
+  const double duration = static_cast<double>(e.end_frame - e.ss_begin_frame) * dt;
+  if (swing_step_id != e.id) {
+    swing.start(footOnGround(e.other_world), s.swing_target, parameters.walking.step_height,
+                duration);
+    swing_step_id = e.id;
+  } else if ((swing.landing().position_world - s.swing_target.position_world).norm() > 1e-9 ||
+             std::abs(swing.landing().yaw_world - s.swing_target.yaw_world) > 1e-9) {
+    const double t_now = static_cast<double>(s.k - e.ss_begin_frame) * dt;
+    if (swing.replan(std::max(0.0, t_now), s.swing_target)) {
+      signals.flags |= kEngineSwingReplanned;
+    }
+  }
+  const SwingSample sample = swing.evaluate(static_cast<double>(s.next - e.ss_begin_frame) * dt);
+  s.foot[index(swing_side)].position_world = sample.position_world;
+  s.foot[index(swing_side)].yaw_world = sample.yaw_world;
+}
 
+void WalkingEngine::Impl::holdZmp(FrameScratch& s) noexcept {
   // The ZMP cannot leave the support polygon: where the controller asks for more, the real ZMP
   // stops at the edge (the feet would tip). The observer's ZMP is held there too, so that its
   // model does not wind up on a ZMP that no measurement can confirm (an rstep addition to the
-  // paper; saturate_observed_zmp). The same polygon serves the fall guard (below).
-  std::array<Eigen::Vector2d, 9> hull{};
-  const std::span<const Eigen::Vector2d> polygon(
-      hull.data(), static_cast<std::size_t>(
-                       supportPolygon(foot, stance.phase, stance.support, p.walking.foot, hull)));
+  // paper; saturate_observed_zmp). The same polygon serves the fall guard.
+  const EngineParameters& p = parameters;
+  s.hull_count = supportPolygon(s.foot, s.stance.phase, s.stance.support, p.walking.foot, s.hull);
   if (p.saturate_observed_zmp) {
     const Eigen::Vector2d zmp_next{controller_frame.axes[0].next(2),
                                    controller_frame.axes[1].next(2)};
-    const Eigen::Vector2d held = projectIntoPolygon(polygon, zmp_next);
+    const Eigen::Vector2d held = projectIntoPolygon(s.polygon(), zmp_next);
     if (held != zmp_next) {
       for (int axis = 0; axis < 2; ++axis) {
         Eigen::Vector3d xh = controller.axis(axis).observedState();
@@ -805,34 +838,33 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   // 0.27 m in front of the measured one, a bogus innovation every held frame. On the LIPM robot
   // with 1 or 3 frames of sensor delay every one of 44 pushes of 1 to 3.5 N s then fell
   // (docs/engine.md, "Sensor delay").
-  for (int axis = 0; axis < 2; ++axis) {
-    corrections[static_cast<std::size_t>(axis)][static_cast<std::size_t>(corrections_next)] =
-        controller_frame.axes[static_cast<std::size_t>(axis)].error +
-        absorbed[static_cast<std::size_t>(axis)];
-  }
-  corrections_next = (corrections_next + 1) % SensorParameters::kMaxDelay;
+  delay.record(
+      {controller_frame.axes[0].error + absorbed[0], controller_frame.axes[1].error + absorbed[1]});
+}
 
-  // 7. Orientation controller.
-  const Side support = stance.support;
+void WalkingEngine::Impl::orient(FrameScratch& s) noexcept {
+  // Section V-C: the swing foot rotated about the support foot by the measured tilt; after
+  // touchdown the landed foot erects with gamma1; the CoM lowered by gamma2. Then the sole
+  // poses in the world: feet on the ground carry phi_df (the body erects gradually), the swing
+  // foot the tilt compensation.
+  const EngineParameters& p = parameters;
+  const Side support = s.stance.support;
   OrientationInput oi;
-  oi.foot_in_air = in_air;
-  oi.body_angle = body_angle;
-  oi.support_world = foot[index(support)].position_world;
-  oi.swing_target_world = foot[index(other(support))].position_world;
-  oi.swing_yaw_world = foot[index(other(support))].yaw_world;
+  oi.foot_in_air = s.in_air;
+  oi.body_angle = p.orientation_control ? measured.body_angle : Eigen::Vector2d::Zero();
+  oi.support_world = s.foot[index(support)].position_world;
+  oi.swing_target_world = s.foot[index(other(support))].position_world;
+  oi.swing_yaw_world = s.foot[index(other(support))].yaw_world;
   oi.com_height = p.preview.zc;
-  const OrientationOutput oo = orientation.update(oi);
-
-  // Sole poses in the world as planned (upright body): feet on the ground carry phi_df (the
-  // body erects gradually), the swing foot the tilt compensation.
+  s.orientation = orientation.update(oi);
+  const OrientationOutput& oo = s.orientation;
   Eigen::Matrix3d ground_tilt = Eigen::Matrix3d::Identity();
   if (p.orientation_control) ground_tilt = bodyRotation(oo.landed_foot_angle).transpose();
-  std::array<Eigen::Isometry3d, kSideCount> sole_world{};
   for (Side side : {Side::kLeft, Side::kRight}) {
-    Eigen::Isometry3d& t = sole_world[index(side)];
+    Eigen::Isometry3d& t = s.sole_world[index(side)];
     t = Eigen::Isometry3d::Identity();
-    const FootPose& f = foot[index(side)];
-    if (in_air && side != support && p.orientation_control) {
+    const FootPose& f = s.foot[index(side)];
+    if (s.in_air && side != support && p.orientation_control) {
       t.linear() = oo.swing.rotation_world;
       t.translation() = oo.swing.position_world;
     } else {
@@ -840,46 +872,52 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
       t.translation() = f.position_world;
     }
   }
-
-  // 8. Coordinate conversion, 9. inverse kinematics and arms.
-  const ControllerFrame& cf = controller_frame;
   const double zc = p.orientation_control ? oo.com_height : p.preview.zc;
-  const Eigen::Vector3d com_target{cf.axes[0].targetCom(), cf.axes[1].targetCom(), zc};
-  const double yaw = meanYaw(foot[0].yaw_world, foot[1].yaw_world);
-  // In double support the foot that carries the weight (nearer the ZMP) is solved exactly.
-  Side ik_support = support;
-  if (stance.phase != Phase::kSingleSupport) {
+  s.com_target = {controller_frame.axes[0].targetCom(), controller_frame.axes[1].targetCom(), zc};
+}
+
+void WalkingEngine::Impl::guardFall(const FrameScratch& s) noexcept {
+  // A tilt beyond any walking posture, or an estimate that has left the feet.
+  const FallParameters& f = parameters.fall;
+  if (!f.enabled) return;
+  const Eigen::Vector2d com_observed{controller_frame.axes[0].observed(0),
+                                     controller_frame.axes[1].observed(0)};
+  const double outside = distanceOutside(s.polygon(), com_observed);
+  if (measured.body_angle.allFinite() && measured.body_angle.norm() > f.max_tilt) {
+    fallen = FallCause::kTilt;
+  } else if (!com_observed.allFinite() || !(outside <= f.max_com_distance)) {
+    fallen = FallCause::kComOutside;
+  }
+  if (fallen != FallCause::kNone) {
+    signals.fall = fallen;
+    signals.fall_time = static_cast<double>(s.k) * parameters.preview.dt;
+    signals.flags |= kEngineFallen;
+  }
+}
+
+void WalkingEngine::Impl::solveJoints(FrameScratch& s) noexcept {
+  // Section V-D's coordinate conversion and the inverse kinematics of both legs (in double
+  // support the foot that carries the weight, nearer the ZMP, is solved exactly), arms, head.
+  // Anything non-finite keeps the last command.
+  const ControllerFrame& cf = controller_frame;
+  s.yaw = meanYaw(s.foot[0].yaw_world, s.foot[1].yaw_world);
+  Side ik_support = s.stance.support;
+  if (s.stance.phase != Phase::kSingleSupport) {
     const Eigen::Vector2d z{cf.axes[0].next(2), cf.axes[1].next(2)};
-    const double dl = (foot[0].position_world.head<2>() - z).squaredNorm();
-    const double dr = (foot[1].position_world.head<2>() - z).squaredNorm();
+    const double dl = (s.foot[0].position_world.head<2>() - z).squaredNorm();
+    const double dr = (s.foot[1].position_world.head<2>() - z).squaredNorm();
     ik_support = dl <= dr ? Side::kLeft : Side::kRight;
   }
-  // The fall guard: a tilt beyond any walking posture, or an estimate that has left the feet.
-  if (p.fall.enabled) {
-    const Eigen::Vector2d com_observed{cf.axes[0].observed(0), cf.axes[1].observed(0)};
-    const double outside = distanceOutside(polygon, com_observed);
-    if (measured.body_angle.allFinite() && measured.body_angle.norm() > p.fall.max_tilt) {
-      fallen = FallCause::kTilt;
-    } else if (!com_observed.allFinite() || !(outside <= p.fall.max_com_distance)) {
-      fallen = FallCause::kComOutside;
-    }
-    if (fallen != FallCause::kNone) {
-      signals.fall = fallen;
-      signals.fall_time = static_cast<double>(k) * dt;
-      signals.flags |= kEngineFallen;
-    }
-  }
   JointAngles angles = command.angles;
-  Eigen::Vector3d torso = Eigen::Vector3d::Zero();
   const Eigen::Vector3d com_before = com_in_torso;
-  const bool inputs_finite = finite(com_target) && sole_world[0].matrix().allFinite() &&
-                             sole_world[1].matrix().allFinite();
+  const bool inputs_finite = finite(s.com_target) && s.sole_world[0].matrix().allFinite() &&
+                             s.sole_world[1].matrix().allFinite();
   LegsIkResult legs;
   const bool run_ik = inputs_finite && fallen == FallCause::kNone;
-  if (run_ik) legs = convert(sole_world, com_target, yaw, ik_support, angles, torso);
-  bool ok = run_ik && finite(torso) && finite(com_in_torso);
-  for (double a : angles) ok = ok && std::isfinite(a);
-  if (ok) {
+  if (run_ik) legs = convert(s.sole_world, s.com_target, s.yaw, ik_support, angles, s.torso);
+  s.ok = run_ik && finite(s.torso) && finite(com_in_torso);
+  for (double a : angles) s.ok = s.ok && std::isfinite(a);
+  if (s.ok) {
     angles[index(Joint::kHeadYaw)] = 0;
     angles[index(Joint::kHeadPitch)] = 0;
     command.angles = angles;
@@ -895,18 +933,22 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
     if (fallen == FallCause::kNone) signals.flags |= kEngineNonFinite;
   }
   command.flags = signals.flags;
+}
 
-  // What the sensors of the next frame are compared with.
-  context.foot_world = foot;
+void WalkingEngine::Impl::publish(const FrameScratch& s) noexcept {
+  // What the sensors of the next frame are compared with, and the signals of this frame.
+  const ControllerFrame& cf = controller_frame;
+  const Stance& stance = s.stance;
+  const Side support = stance.support;
+  context.foot_world = s.foot;
   context.loaded = {stance.phase != Phase::kSingleSupport || support == Side::kLeft,
                     stance.phase != Phase::kSingleSupport || support == Side::kRight};
-  context.target_com_world = com_target;
+  context.target_com_world = s.com_target;
   context.expected_zmp_world = {cf.axes[0].next(2), cf.axes[1].next(2)};
   context.target_com_velocity_world = {cf.axes[0].next(1), cf.axes[1].next(1)};
 
-  // Signals.
-  signals.frame = k;
-  signals.time = static_cast<double>(k) * dt;
+  signals.frame = s.k;
+  signals.time = static_cast<double>(s.k) * parameters.preview.dt;
   signals.state = plan.state();
   signals.phase = stance.phase;
   signals.support = support;
@@ -924,21 +966,20 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   signals.zmp_measured = measured.zmp_world;
   signals.com_measured = measured.com_world;
   signals.com_velocity_measured = measured.com_velocity_world;
-  signals.com_target = com_target;
+  signals.com_target = s.com_target;
   signals.com_target_velocity = context.target_com_velocity_world;
-  signals.measurement_used = use_measurement;
-  signals.foot = foot;
-  signals.swing_target = swing_target;
+  signals.measurement_used = s.use_measurement;
+  signals.foot = s.foot;
+  signals.swing_target = s.swing_target;
   signals.body_angle = measured.body_angle;
-  signals.landed_foot_angle = oo.landed_foot_angle;
-  if (ok) {
-    signals.torso_position = torso;
-    signals.torso_yaw = yaw;
+  signals.landed_foot_angle = s.orientation.landed_foot_angle;
+  if (s.ok) {
+    signals.torso_position = s.torso;
+    signals.torso_yaw = s.yaw;
   }
   signals.com_in_torso = com_in_torso;
   signals.controller_status = cf.status;
   signals.sensor_flags = measured.flags;
-  frame = next;
 }
 
 }  // namespace rstep

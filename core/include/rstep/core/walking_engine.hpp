@@ -2,26 +2,24 @@
 // request and a sensor frame to the angles of every joint of the Nao, with the ZMP preview
 // controller, its observer and reactive stepping (Theorem 1, Algorithm 1) on real footsteps.
 //
-// One frame k (step()), in this order:
-//   1. PatternGenerator::update(k, request): footsteps until k + N + margin.
-//   2. p_ref[k+N] from the ZmpGenerator into the preview buffers (reset() filled 1..N).
-//   3. SensorProcessor: measured CoM (body tilt, paper Fig. 1) and ZMP (FSRs), delay
-//      compensated, checked; the observer's measurement y (8), or open loop without feedback.
-//   4. Algorithm 1's inputs: the future landings with vetoes (reachable box, minimum lateral
-//      distance, no crossing: PatternGenerator; joint limits: inverse kinematics of the landing
-//      pose, below) probed with the previous frame's amount per axis.
-//   5. PreviewController::step: eq. (5) and (8) on both axes, Algorithm 1 on e[k]; the buffers
-//      are shifted by m from T_k on (Theorem 1). The same shift is applied to the plan (the step
-//      and every later one); if the plan clamps it, the buffers are corrected to what the plan
-//      applied, so that buffer and plan stay one reference.
-//   6. Swing leg: a B-spline from lift-off to the landing point; replanned (continuous in
-//      position and velocity) when the landing point moved.
-//   7. Orientation controller (section V-C): swing foot rotated about the support foot by the
-//      measured tilt; after touchdown the landed foot erects with gamma1; CoM lowered by gamma2.
-//   8. Coordinate conversion (section V-D): f_R = ch_R - c + f_W, with ch_R the CoM in the
-//      torso frame by forward kinematics and the mass model, c the target CoM xh[k+1].
-//   9. Inverse kinematics of both legs (support leg first, shared HipYawPitch), arm swing that
-//      counters the legs, head still. Clamped joints are reported.
+// One frame k (step()) is nine stages, in this order (docs/engine.md, "One frame"):
+//   planFrame   footsteps until k + N + margin (PatternGenerator), p_ref[k+N] into the buffers.
+//   measure     SensorProcessor: measured CoM (body tilt, paper Fig. 1), ZMP (FSRs), CoM
+//               velocity (gyro), delay compensated (DelayCompensation): the observer's y (8).
+//   control     Algorithm 1's inputs with vetoes (plan limits, IK of the landing pose), then
+//               PreviewController::step: eq. (5) and (8), Algorithm 1 on e[k], the buffers
+//               shifted by m from T_k (Theorem 1) and the plan by the same amount (clamped:
+//               buffers corrected, so that buffer and plan stay one reference); or the
+//               capture-point rule / the authors' structure.
+//   placeFeet   the stance of k + 1; the swing foot's B-spline, replanned when the landing moved.
+//   holdZmp     the observer's ZMP held inside the support polygon, the integral's anti-windup;
+//               this frame's corrections recorded for the delay compensation.
+//   orient      section V-C: swing foot rotated by the measured tilt, the landed foot erected
+//               with gamma1, the CoM lowered by gamma2; sole poses and the target CoM.
+//   guardFall   the fall guard (tilt, CoM outside the feet): latched until reset().
+//   solveJoints section V-D (f_R = ch_R - c + f_W) and the IK of both legs (support leg
+//               first, shared HipYawPitch), arms that counter the legs, head still.
+//   publish     what the next frame's sensors are compared with; the signals.
 //
 // Real time: initialize() allocates everything and computes the gains; step(), reset() and the
 // accessors never allocate, never throw, do no I/O and take bounded time (O(N) per frame).
