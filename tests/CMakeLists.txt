@@ -23,6 +23,7 @@ rstep_test(test_core
   test_preview_gains.cpp
   test_preview_buffer.cpp
   test_axis_controller.cpp
+  test_preview_controller.cpp
   test_step_modifier.cpp
 )
 # Counts heap allocations by replacing the global operator new: its own executable.

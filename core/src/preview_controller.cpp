@@ -50,4 +50,27 @@ unsigned PreviewController::step(const std::array<AxisMeasurement, 2>* measureme
   return out.status;
 }
 
+unsigned PreviewController::holdZmp(const Eigen::Vector2d& held, AntiWindup anti_windup,
+                                    ControllerFrame& out) noexcept {
+  unsigned axes_held = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    AxisController& a = axes_[static_cast<std::size_t>(axis)];
+    AxisFrame& f = out.axes[static_cast<std::size_t>(axis)];
+    Eigen::Vector3d xh = a.observedState();
+    // v[k+1] = v[k] + xh[k+1](2) - p_ref[k+1] was added with the unsaturated ZMP.
+    const bool axis_held = held(axis) != xh(2);
+    if (anti_windup == AntiWindup::kHeldError) {
+      a.adjustIntegratedError(held(axis) - xh(2));
+    } else if (anti_windup == AntiWindup::kFreeze && axis_held) {
+      a.adjustIntegratedError(f.reference_zmp - xh(2));
+    }
+    if (axis_held) axes_held |= 1u << axis;
+    xh(2) = held(axis);
+    a.setObservedState(xh);
+    f.next(2) = held(axis);
+    f.integrated_error = a.integratedError();
+  }
+  return axes_held;
+}
+
 }  // namespace rstep

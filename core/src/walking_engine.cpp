@@ -807,23 +807,8 @@ void WalkingEngine::Impl::holdZmp(FrameScratch& s) noexcept {
                                    controller_frame.axes[1].next(2)};
     const Eigen::Vector2d held = projectIntoPolygon(s.polygon(), zmp_next);
     if (held != zmp_next) {
-      for (int axis = 0; axis < 2; ++axis) {
-        Eigen::Vector3d xh = controller.axis(axis).observedState();
-        // v[k+1] = v[k] + xh[k+1](2) - p_ref[k+1] was added with the unsaturated ZMP.
-        const bool axis_held = held(axis) != xh(2);
-        if (p.anti_windup == AntiWindup::kHeldError) {
-          controller.axis(axis).adjustIntegratedError(held(axis) - xh(2));
-        } else if (p.anti_windup == AntiWindup::kFreeze && axis_held) {
-          controller.axis(axis).adjustIntegratedError(
-              controller_frame.axes[static_cast<std::size_t>(axis)].reference_zmp - xh(2));
-        }
-        signals.zmp_held[static_cast<std::size_t>(axis)] = axis_held;
-        xh(2) = held(axis);
-        controller.axis(axis).setObservedState(xh);
-        controller_frame.axes[static_cast<std::size_t>(axis)].next(2) = held(axis);
-        controller_frame.axes[static_cast<std::size_t>(axis)].integrated_error =
-            controller.axis(axis).integratedError();
-      }
+      const unsigned axes_held = controller.holdZmp(held, p.anti_windup, controller_frame);
+      signals.zmp_held = {(axes_held & 1u) != 0, (axes_held & 2u) != 0};
       signals.flags |= kEngineZmpSaturated;
     }
   }

@@ -2,7 +2,9 @@
 // shared gains and Algorithm 1, in one object.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -13,6 +15,17 @@
 #include "rstep/core/step_modifier.hpp"
 
 namespace rstep {
+
+/// Anti-windup of the preview controller's integral action (an rstep addition to the paper).
+/// While the ZMP is held at the edge of the support polygon the tracking error p - p_ref is the
+/// saturation's, not a model error: integrated, it winds v up and the controller keeps asking
+/// for the saturated ZMP after the need has passed (on the LIPM robot, a 1 N s push from the
+/// front then fells the robot with or without reactive stepping).
+enum class AntiWindup : std::uint8_t {
+  kNone,       ///< v integrates the controller's unsaturated ZMP (the paper's equations)
+  kHeldError,  ///< v integrates the held ZMP's error (what the feet realise)
+  kFreeze,     ///< v does not change in a frame in which the ZMP of that axis is held
+};
 
 /// Signals of one frame of the 2D controller.
 struct ControllerFrame {
@@ -51,6 +64,14 @@ class PreviewController {
   /// Algorithm 1 (may be empty). Decided modifications are applied to the buffers.
   unsigned step(const std::array<AxisMeasurement, 2>* measurement,
                 std::span<const PlannedStep> steps, ControllerFrame& out) noexcept;
+
+  /// After step(): the observer's ZMP of the next frame held at `held` (the point of the
+  /// support polygon nearest the one step() gave; an rstep addition to the paper, which the
+  /// real ZMP's saturation calls for), and the integral v adjusted by `anti_windup`. Updates
+  /// `out` (the next state's ZMP, v) as if step() had produced it; returns which axes were
+  /// held (bit 0: x, bit 1: y). Never allocates.
+  unsigned holdZmp(const Eigen::Vector2d& held, AntiWindup anti_windup,
+                   ControllerFrame& out) noexcept;
 
   [[nodiscard]] bool previewReady() const noexcept {
     return axes_[0].previewReady() && axes_[1].previewReady();

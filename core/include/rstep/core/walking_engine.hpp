@@ -63,17 +63,6 @@ struct ArmParameters {
   double swing_gain = 4.0;
 };
 
-/// Anti-windup of the preview controller's integral action (an rstep addition to the paper).
-/// While the ZMP is held at the edge of the support polygon the tracking error p - p_ref is the
-/// saturation's, not a model error: integrated, it winds v up and the controller keeps asking
-/// for the saturated ZMP after the need has passed (on the LIPM robot, a 1 N s push from the
-/// front then fells the robot with or without reactive stepping).
-enum class AntiWindup : std::uint8_t {
-  kNone,       ///< v integrates the controller's unsaturated ZMP (the paper's equations)
-  kHeldError,  ///< v integrates the held ZMP's error (what the feet realise)
-  kFreeze,     ///< v does not change in a frame in which the ZMP of that axis is held
-};
-
 /// The rule that moves future steps when reactive stepping is on (modifier.enabled).
 enum class StepAdjustment : std::uint8_t {
   /// The paper: the next steps move by Theorem 1's amount Ge(t0) e (26), bounded and deferred
