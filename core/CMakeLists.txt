@@ -13,6 +13,7 @@ add_library(rstep_core
   src/robot_description.cpp
   src/step_modifier.cpp
   src/swing_leg.cpp
+  src/validation.cpp
   src/orientation_controller.cpp
   src/sensor_processing.cpp
   src/walking_parameters.cpp

@@ -5,19 +5,10 @@
 #include <string>
 
 #include "rstep/core/dare.hpp"
+#include "rstep/core/validation.hpp"
 
 namespace rstep {
 namespace {
-
-std::optional<Error> positive(const char* name, double value, const char* unit) {
-  if (std::isfinite(value) && value > 0) return std::nullopt;
-  return Error{name, formatValue(value), std::string("must be finite and > 0 (") + unit + ")"};
-}
-
-std::optional<Error> nonNegative(const char* name, double value) {
-  if (std::isfinite(value) && value >= 0) return std::nullopt;
-  return Error{name, formatValue(value), "must be finite and >= 0 (weight)"};
-}
 
 std::string formatMatrix(const Eigen::MatrixXd& m) {
   std::string out = "[";
@@ -48,9 +39,9 @@ std::optional<Error> definite(const char* name, const Eigen::MatrixXd& m, bool s
 }  // namespace
 
 std::optional<Error> validate(const PreviewParameters& p) {
-  if (auto e = positive("preview.g", p.g, "m/s^2")) return e;
-  if (auto e = positive("preview.zc", p.zc, "m")) return e;
-  if (auto e = positive("preview.dt", p.dt, "s")) return e;
+  if (auto e = checkPositive("preview.g", p.g, "m/s^2")) return e;
+  if (auto e = checkPositive("preview.zc", p.zc, "m")) return e;
+  if (auto e = checkPositive("preview.dt", p.dt, "s")) return e;
   if (p.preview < 2 || p.preview > 10000) {
     return Error{"preview.preview", std::to_string(p.preview),
                  "must be an integer in 2..10000 (frames)"};
@@ -62,11 +53,11 @@ std::optional<Error> validate(const PreviewParameters& p) {
                  "must be finite and > 0 (weight; qe = 0 leaves the integrated ZMP error "
                  "unpenalised and the controller has no stabilising solution)"};
   }
-  if (auto e = nonNegative("preview.qx", p.qx)) return e;
-  if (auto e = positive("preview.r", p.r, "weight")) return e;
+  if (auto e = checkNonNegative("preview.qx", p.qx, "weight")) return e;
+  if (auto e = checkPositive("preview.r", p.r, "weight")) return e;
   if (auto e = definite("preview.ql", p.ql, false)) return e;
   if (auto e = definite("preview.ro", p.ro, true)) return e;
-  if (auto e = positive("preview.rv", p.rv, "weight")) return e;
+  if (auto e = checkPositive("preview.rv", p.rv, "weight")) return e;
   return std::nullopt;
 }
 

@@ -3,6 +3,8 @@
 #include <numbers>
 #include <string>
 
+#include "rstep/core/validation.hpp"
+
 namespace rstep {
 namespace {
 
@@ -20,11 +22,6 @@ std::string join(std::string_view prefix, std::string_view name) {
   out += '.';
   out += name;
   return out;
-}
-
-std::optional<Error> positive(const std::string& name, double value, const char* unit) {
-  if (std::isfinite(value) && value > 0) return std::nullopt;
-  return Error{name, formatValue(value), std::string("must be finite and > 0 (") + unit + ")"};
 }
 
 std::optional<Error> finite(const std::string& name, const Eigen::Ref<const Eigen::VectorXd>& v) {
@@ -61,16 +58,16 @@ std::optional<Error> checkJoint(const std::string& name, const JointDescription&
       return Error{name + "." + field, "(missing)",
                    std::string("required for a leg joint: finite and > 0 (") + unit + ")"};
     }
-    return positive(name + "." + field, *value, unit);
+    return checkPositive(name + "." + field, *value, unit);
   };
   if (auto e = motor("max_torque", j.max_torque, "N m")) return e;
   if (auto e = motor("max_speed", j.max_speed, "rad/s")) return e;
-  if (j.stall_torque) return positive(name + ".stall_torque", *j.stall_torque, "N m");
+  if (j.stall_torque) return checkPositive(name + ".stall_torque", *j.stall_torque, "N m");
   return std::nullopt;
 }
 
 std::optional<Error> checkLink(const std::string& name, const LinkMass& link) {
-  if (auto e = positive(name + ".mass", link.mass, "kg")) return e;
+  if (auto e = checkPositive(name + ".mass", link.mass, "kg")) return e;
   return finite(name + ".com", link.com);
 }
 
@@ -97,15 +94,15 @@ std::optional<Error> checkJointsAndLinks(std::string_view chain,
 }  // namespace
 
 std::optional<Error> validate(const RobotDescription& d) {
-  if (auto e = positive("control_period", d.control_period, "s")) return e;
-  if (auto e = positive("encoder_resolution", d.encoder_resolution, "rad")) return e;
+  if (auto e = checkPositive("control_period", d.control_period, "s")) return e;
+  if (auto e = checkPositive("encoder_resolution", d.encoder_resolution, "rad")) return e;
   if (auto e = checkLink("torso", d.torso)) return e;
 
   const LegDescription& leg = d.legs;
   if (auto e = finiteLeftSide("legs.hip_offset", leg.hip_offset)) return e;
-  if (auto e = positive("legs.thigh_length", leg.thigh_length, "m")) return e;
-  if (auto e = positive("legs.tibia_length", leg.tibia_length, "m")) return e;
-  if (auto e = positive("legs.foot_height", leg.foot_height, "m")) return e;
+  if (auto e = checkPositive("legs.thigh_length", leg.thigh_length, "m")) return e;
+  if (auto e = checkPositive("legs.tibia_length", leg.tibia_length, "m")) return e;
+  if (auto e = checkPositive("legs.foot_height", leg.foot_height, "m")) return e;
   if (auto e =
           checkJointsAndLinks("legs", leg.joints, leg.links, kLegJointNames, kLegLinkNames, true)) {
     return e;
@@ -113,11 +110,11 @@ std::optional<Error> validate(const RobotDescription& d) {
 
   const ArmDescription& arm = d.arms;
   if (auto e = finiteLeftSide("arms.shoulder_offset", arm.shoulder_offset)) return e;
-  if (auto e = positive("arms.upper_arm_length", arm.upper_arm_length, "m")) return e;
+  if (auto e = checkPositive("arms.upper_arm_length", arm.upper_arm_length, "m")) return e;
   if (!std::isfinite(arm.elbow_offset_y)) {
     return Error{"arms.elbow_offset_y", formatValue(arm.elbow_offset_y), "must be finite (m)"};
   }
-  if (auto e = positive("arms.lower_arm_length", arm.lower_arm_length, "m")) return e;
+  if (auto e = checkPositive("arms.lower_arm_length", arm.lower_arm_length, "m")) return e;
   if (auto e = finite("arms.hand_offset", arm.hand_offset)) return e;
   if (auto e = checkJointsAndLinks("arms", arm.joints, arm.links, kArmJointNames, kArmLinkNames,
                                    false)) {
@@ -131,10 +128,10 @@ std::optional<Error> validate(const RobotDescription& d) {
   }
 
   const FootOutline& outline = d.feet.outline;
-  if (auto e = positive("feet.outline.front", outline.front, "m")) return e;
-  if (auto e = positive("feet.outline.back", outline.back, "m")) return e;
-  if (auto e = positive("feet.outline.inner", outline.inner, "m")) return e;
-  if (auto e = positive("feet.outline.outer", outline.outer, "m")) return e;
+  if (auto e = checkPositive("feet.outline.front", outline.front, "m")) return e;
+  if (auto e = checkPositive("feet.outline.back", outline.back, "m")) return e;
+  if (auto e = checkPositive("feet.outline.inner", outline.inner, "m")) return e;
+  if (auto e = checkPositive("feet.outline.outer", outline.outer, "m")) return e;
   for (std::size_t i = 0; i < kFsrCount; ++i) {
     const Eigen::Vector2d& p = d.feet.fsr[i];
     // Left foot: the inner edge is at -y, the outer one at +y.
@@ -150,8 +147,9 @@ std::optional<Error> validate(const RobotDescription& d) {
   }
 
   if (auto e = finite("imu.position", d.imu.position)) return e;
-  if (auto e = positive("imu.accelerometer_range", d.imu.accelerometer_range, "m/s^2")) return e;
-  if (auto e = positive("imu.gyroscope_range", d.imu.gyroscope_range, "rad/s")) return e;
+  if (auto e = checkPositive("imu.accelerometer_range", d.imu.accelerometer_range, "m/s^2"))
+    return e;
+  if (auto e = checkPositive("imu.gyroscope_range", d.imu.gyroscope_range, "rad/s")) return e;
   return std::nullopt;
 }
 

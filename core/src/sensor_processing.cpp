@@ -6,16 +6,10 @@
 #include <utility>
 
 #include "rstep/core/orientation_controller.hpp"
+#include "rstep/core/validation.hpp"
 
 namespace rstep {
 namespace {
-
-std::optional<Error> positive(const char* name, double value, const char* unit) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    return Error{name, formatValue(value), std::string("must be finite and > 0 (") + unit + ")"};
-  }
-  return std::nullopt;
-}
 
 bool finite(const FootPose& pose) noexcept {
   return pose.position_world.allFinite() && std::isfinite(pose.yaw_world);
@@ -41,7 +35,7 @@ std::optional<Error> validate(const SensorParameters& p) {
     return Error{"sensors.tilt_source", std::to_string(static_cast<int>(p.tilt_source)),
                  "must be torso or support_sole"};
   }
-  if (auto e = positive("sensors.control_period", p.control_period, "s")) return e;
+  if (auto e = checkPositive("sensors.control_period", p.control_period, "s")) return e;
   for (const auto& [name, value] :
        {std::pair{"sensors.com_filter_time", p.com_filter_time},
         std::pair{"sensors.zmp_filter_time", p.zmp_filter_time},
@@ -50,7 +44,7 @@ std::optional<Error> validate(const SensorParameters& p) {
       return Error{name, formatValue(value), "must be in [0, 10] (s)"};
     }
   }
-  if (auto e = positive("sensors.max_joint_angle", p.max_joint_angle, "rad")) return e;
+  if (auto e = checkPositive("sensors.max_joint_angle", p.max_joint_angle, "rad")) return e;
   if (!std::isfinite(p.max_body_angle) || p.max_body_angle <= 0.0 ||
       p.max_body_angle > std::numbers::pi) {
     return Error{"sensors.max_body_angle", formatValue(p.max_body_angle),
@@ -60,9 +54,10 @@ std::optional<Error> validate(const SensorParameters& p) {
     return Error{"sensors.max_hold_frames", std::to_string(p.max_hold_frames),
                  "must be an integer >= 0 (frames)"};
   }
-  if (auto e = positive("sensors.max_angular_velocity", p.max_angular_velocity, "rad/s")) return e;
-  if (auto e = positive("sensors.max_acceleration", p.max_acceleration, "m/s^2")) return e;
-  if (auto e = positive("sensors.max_fsr_force", p.max_fsr_force, "N")) return e;
+  if (auto e = checkPositive("sensors.max_angular_velocity", p.max_angular_velocity, "rad/s"))
+    return e;
+  if (auto e = checkPositive("sensors.max_acceleration", p.max_acceleration, "m/s^2")) return e;
+  if (auto e = checkPositive("sensors.max_fsr_force", p.max_fsr_force, "N")) return e;
   if (!std::isfinite(p.min_foot_load) || p.min_foot_load < 0.0) {
     return Error{"sensors.min_foot_load", formatValue(p.min_foot_load),
                  "must be finite and >= 0 (N)"};

@@ -11,6 +11,7 @@
 
 #include "rstep/core/delay_compensation.hpp"
 #include "rstep/core/polygon.hpp"
+#include "rstep/core/validation.hpp"
 
 namespace rstep {
 namespace {
@@ -48,10 +49,6 @@ int supportPolygon(const std::array<FootPose, kSideCount>& foot, Phase phase, Si
   return convexHull(std::span<const Eigen::Vector2d>(points.data(), n), hull);
 }
 
-Error rangeError(const std::string& name, double value, const std::string& allowed) {
-  return Error{name, formatValue(value), allowed};
-}
-
 }  // namespace
 
 std::optional<Error> validate(const EngineParameters& p) {
@@ -64,11 +61,11 @@ std::optional<Error> validate(const EngineParameters& p) {
   const double dt = p.preview.dt;
   const auto same = [dt](double other) { return std::abs(other - dt) <= 1e-12 * dt; };
   if (!same(p.walking.frame_period)) {
-    return rangeError("walking.frame_period", p.walking.frame_period,
+    return valueError("walking.frame_period", p.walking.frame_period,
                       "must equal preview.dt = " + formatValue(dt) + " (s)");
   }
   if (!same(p.sensors.control_period)) {
-    return rangeError("sensors.control_period", p.sensors.control_period,
+    return valueError("sensors.control_period", p.sensors.control_period,
                       "must equal preview.dt = " + formatValue(dt) + " (s)");
   }
   const auto finite_angle = [](double v) { return std::isfinite(v) && std::abs(v) <= 2.1; };
@@ -80,10 +77,10 @@ std::optional<Error> validate(const EngineParameters& p) {
       {"arms.wrist_yaw", p.arms.wrist_yaw}};
   for (const auto& [name, value] : arm_angles) {
     if (!finite_angle(value))
-      return rangeError(name, value, "must be finite and in [-2.1, 2.1] (rad)");
+      return valueError(name, value, "must be finite and in [-2.1, 2.1] (rad)");
   }
   if (!std::isfinite(p.arms.swing_gain) || std::abs(p.arms.swing_gain) > 50.0) {
-    return rangeError("arms.swing_gain", p.arms.swing_gain,
+    return valueError("arms.swing_gain", p.arms.swing_gain,
                       "must be finite and in [-50, 50] (rad/m)");
   }
   if (p.anti_windup != AntiWindup::kNone && p.anti_windup != AntiWindup::kHeldError &&
@@ -102,29 +99,29 @@ std::optional<Error> validate(const EngineParameters& p) {
                  "must be paper, authors or velocity"};
   }
   if (!std::isfinite(p.authors_zmp_ratio) || p.authors_zmp_ratio < 0 || p.authors_zmp_ratio > 1) {
-    return rangeError("engine.authors_zmp_ratio", p.authors_zmp_ratio, "must be in [0, 1]");
+    return valueError("engine.authors_zmp_ratio", p.authors_zmp_ratio, "must be in [0, 1]");
   }
   if (p.com_iterations < 1 || p.com_iterations > 10) {
-    return rangeError("engine.com_iterations", p.com_iterations, "must be in 1..10");
+    return valueError("engine.com_iterations", p.com_iterations, "must be in 1..10");
   }
   if (!std::isfinite(p.torso_pitch) || std::abs(p.torso_pitch) > 0.5) {
-    return rangeError("engine.torso_pitch", p.torso_pitch,
+    return valueError("engine.torso_pitch", p.torso_pitch,
                       "must be finite and in [-0.5, 0.5] (rad)");
   }
   if (!std::isfinite(p.modified_step_threshold) || p.modified_step_threshold < 0) {
-    return rangeError("engine.modified_step_threshold", p.modified_step_threshold,
+    return valueError("engine.modified_step_threshold", p.modified_step_threshold,
                       "must be finite and >= 0 (m)");
   }
   if (!std::isfinite(p.fall.max_tilt) || p.fall.max_tilt <= 0 ||
       p.fall.max_tilt > 0.5 * std::numbers::pi) {
-    return rangeError("fall.max_tilt", p.fall.max_tilt, "must be in (0, pi/2] (rad)");
+    return valueError("fall.max_tilt", p.fall.max_tilt, "must be in (0, pi/2] (rad)");
   }
   if (!std::isfinite(p.fall.max_com_distance) || p.fall.max_com_distance <= 0) {
-    return rangeError("fall.max_com_distance", p.fall.max_com_distance,
+    return valueError("fall.max_com_distance", p.fall.max_com_distance,
                       "must be finite and > 0 (m)");
   }
   if (p.horizon_margin < 1 || p.horizon_margin > 1000) {
-    return rangeError("engine.horizon_margin", p.horizon_margin, "must be in 1..1000 (frames)");
+    return valueError("engine.horizon_margin", p.horizon_margin, "must be in 1..1000 (frames)");
   }
   return std::nullopt;
 }
@@ -258,7 +255,7 @@ std::optional<Error> WalkingEngine::initialize(const RobotDescription& descripti
   if (auto e = validate(parameters)) return e;
   if (std::abs(description.control_period - parameters.preview.dt) >
       1e-12 * parameters.preview.dt) {
-    return rangeError("robot.control_period", description.control_period,
+    return valueError("robot.control_period", description.control_period,
                       "must equal preview.dt = " + formatValue(parameters.preview.dt) + " (s)");
   }
   auto kinematics = NaoKinematics::create(description);

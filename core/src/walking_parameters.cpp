@@ -5,6 +5,8 @@
 #include <numbers>
 #include <string>
 
+#include "rstep/core/validation.hpp"
+
 namespace rstep {
 
 namespace {
@@ -13,27 +15,14 @@ int framesOf(double duration, double dt) noexcept {
   return static_cast<int>(std::lround(duration / dt));
 }
 
-std::string range(double lo, double hi, const char* unit) {
-  std::string text("[");  // appended piece by piece (GCC 12 -Wrestrict false positive)
-  text.append(formatValue(lo)).append(", ").append(formatValue(hi)).append("] (");
-  text.append(unit).append(")");
-  return text;
-}
-
-/// "must be finite and in [lo, hi] (unit)" unless lo <= value <= hi.
+/// The shared checks with the "walking." prefix of this part's names.
 std::optional<Error> inRange(const char* name, double value, double lo, double hi,
                              const char* unit) {
-  if (std::isfinite(value) && value >= lo && value <= hi) return std::nullopt;
-  std::string allowed("must be finite and in ");
-  allowed.append(range(lo, hi, unit));
-  return Error{std::string("walking.") + name, formatValue(value), allowed};
+  return checkInRange(std::string("walking.") + name, value, lo, hi, unit);
 }
 
-/// "must be finite and > 0 (unit)"
 std::optional<Error> positive(const char* name, double value, const char* unit) {
-  if (std::isfinite(value) && value > 0) return std::nullopt;
-  return Error{std::string("walking.") + name, formatValue(value),
-               std::string("must be finite and > 0 (") + unit + ")"};
+  return checkPositive(std::string("walking.") + name, value, unit);
 }
 
 }  // namespace

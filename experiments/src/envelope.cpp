@@ -14,6 +14,7 @@
 #include <thread>
 #include <utility>
 
+#include "rstep/core/validation.hpp"
 #include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/experiments/seed.hpp"
@@ -23,10 +24,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-Error optionError(const std::string& name, double value, const std::string& allowed) {
-  return Error{name, formatValue(value), allowed};
-}
 
 double median(std::vector<double> values) {
   if (values.empty()) return kNaN;
@@ -131,48 +128,48 @@ std::vector<EngineConfiguration> defaultEnvelopeConfigurations() {
 
 std::optional<Error> validate(const EnvelopeOptions& o) {
   if (o.directions < 1 || o.directions > 360) {
-    return optionError("--directions", o.directions, "must be an integer in [1, 360]");
+    return valueError("--directions", o.directions, "must be an integer in [1, 360]");
   }
   if (o.phases < 1 || o.phases > 1000) {
-    return optionError("--phases", o.phases, "must be an integer in [1, 1000]");
+    return valueError("--phases", o.phases, "must be an integer in [1, 1000]");
   }
   if (!std::isfinite(o.time) || o.time < 0 || o.time > 3600) {
-    return optionError("--time", o.time, "must be in [0, 3600] (s)");
+    return valueError("--time", o.time, "must be in [0, 3600] (s)");
   }
   if (!std::isfinite(o.push_duration) || o.push_duration <= 0 || o.push_duration > 10) {
-    return optionError("--push-duration", o.push_duration, "must be in (0, 10] (s)");
+    return valueError("--push-duration", o.push_duration, "must be in (0, 10] (s)");
   }
   if (!std::isfinite(o.impulse_max) || o.impulse_max <= 0 || o.impulse_max > 100) {
-    return optionError("--impulse-max", o.impulse_max, "must be in (0, 100] (N s)");
+    return valueError("--impulse-max", o.impulse_max, "must be in (0, 100] (N s)");
   }
   if (!std::isfinite(o.resolution) || o.resolution <= 0) {
-    return optionError("--resolution", o.resolution, "must be > 0 (N s)");
+    return valueError("--resolution", o.resolution, "must be > 0 (N s)");
   }
   if (o.resolution > o.impulse_max) {
-    return optionError("--resolution", o.resolution,
-                       "must not be coarser than the range: in (0, --impulse-max = " +
-                           formatValue(o.impulse_max) + "] (N s)");
+    return valueError("--resolution", o.resolution,
+                      "must not be coarser than the range: in (0, --impulse-max = " +
+                          formatValue(o.impulse_max) + "] (N s)");
   }
   if (impulseGridSize(o.impulse_max, o.resolution) > 100000) {
-    return optionError(
+    return valueError(
         "--resolution", o.resolution,
         "must be >= --impulse-max / 100000 = " + formatValue(o.impulse_max / 1e5) + " (N s)");
   }
   if (!std::isfinite(o.settle) || o.settle <= 0 || o.settle > 600) {
-    return optionError("--settle", o.settle, "must be in (0, 600] (s)");
+    return valueError("--settle", o.settle, "must be in (0, 600] (s)");
   }
   if (o.jobs < 1 || o.jobs > 64) {
-    return optionError("--jobs", o.jobs, "must be an integer in [1, 64] (threads)");
+    return valueError("--jobs", o.jobs, "must be an integer in [1, 64] (threads)");
   }
   const int cells = o.directions * o.phases;
   if (o.scan_cells < 0 || o.scan_cells > cells) {
-    return optionError("--scan", o.scan_cells,
-                       "must be an integer in [0, " + std::to_string(cells) +
-                           "] (cells per configuration: --directions x --phases)");
+    return valueError("--scan", o.scan_cells,
+                      "must be an integer in [0, " + std::to_string(cells) +
+                          "] (cells per configuration: --directions x --phases)");
   }
   if (o.configurations.size() > 16) {
-    return optionError("--configurations", static_cast<double>(o.configurations.size()),
-                       "at most 16 configurations");
+    return valueError("--configurations", static_cast<double>(o.configurations.size()),
+                      "at most 16 configurations");
   }
   return std::nullopt;
 }

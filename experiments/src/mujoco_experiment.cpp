@@ -12,6 +12,7 @@
 #include <thread>
 #include <utility>
 
+#include "rstep/core/validation.hpp"
 #include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/experiments/seed.hpp"
@@ -23,16 +24,12 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Error optionError(const std::string& name, double value, const std::string& allowed) {
-  return Error{name, formatValue(value), allowed};
-}
-
 std::optional<Error> checkRange(const std::string& name, double value, double lo, double hi,
                                 bool open_lo, const std::string& unit) {
   if (!std::isfinite(value) || value < lo || value > hi || (open_lo && value == lo)) {
-    return optionError(name, value,
-                       std::string("must be in ") + (open_lo ? "(" : "[") + formatValue(lo) + ", " +
-                           formatValue(hi) + "] (" + unit + ")");
+    return valueError(name, value,
+                      std::string("must be in ") + (open_lo ? "(" : "[") + formatValue(lo) + ", " +
+                          formatValue(hi) + "] (" + unit + ")");
   }
   return std::nullopt;
 }
@@ -260,11 +257,11 @@ MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, d
 std::optional<Error> validate(const TrialExperimentOptions& in,
                               const EngineParameters& parameters) {
   if (in.trials && (*in.trials < 1 || *in.trials > 10000)) {
-    return optionError("--trials", *in.trials,
-                       "must be an integer in [1, 10000] (per configuration)");
+    return valueError("--trials", *in.trials,
+                      "must be an integer in [1, 10000] (per configuration)");
   }
   if (in.jobs < 1 || in.jobs > 64) {
-    return optionError("--jobs", in.jobs, "must be an integer in [1, 64] (threads)");
+    return valueError("--jobs", in.jobs, "must be an integer in [1, 64] (threads)");
   }
   if (in.duration) {
     if (auto e = checkRange("--duration", *in.duration, 0, 3600, true, "s")) return e;
@@ -300,7 +297,7 @@ std::optional<Error> validate(const TrialExperimentOptions& in,
         return e;
       }
       if (!std::isfinite(o.pendulum_momentum) || o.pendulum_momentum <= 0) {
-        return optionError("--momentum", o.pendulum_momentum, "must be > 0 (N s)");
+        return valueError("--momentum", o.pendulum_momentum, "must be > 0 (N s)");
       }
       break;
     case TrialExperiment::kBeam:

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <utility>
 
+#include "rstep/core/validation.hpp"
 #include "rstep/experiments/report.hpp"
 
 namespace rstep::experiments {
@@ -18,14 +19,10 @@ namespace {
 // (about 4 ms each; the simulations then run concurrently, each on its own mjModel/mjData).
 std::mutex g_model_build_mutex;
 
-Error optionError(const std::string& name, double value, const std::string& allowed) {
-  return Error{name, formatValue(value), allowed};
-}
-
 std::optional<Error> checkRange(const std::string& name, double value, double lo, double hi,
                                 const std::string& unit) {
   if (!std::isfinite(value) || value < lo || value > hi) {
-    return optionError(
+    return valueError(
         name, value,
         "must be in [" + formatValue(lo) + ", " + formatValue(hi) + "] (" + unit + ")");
   }
@@ -54,28 +51,28 @@ std::optional<Error> validate(const MujocoWalkOptions& o) {
     }
   }
   if (!std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600) {
-    return optionError("--duration", o.duration, "must be in (0, 3600] (s)");
+    return valueError("--duration", o.duration, "must be in (0, 3600] (s)");
   }
   // A start after the end: the robot stands the whole run.
   if (auto e = checkRange("start_time", o.start_time, 0, 1e6, "s")) return e;
-  if (!std::isfinite(o.stop_time)) return optionError("--stop", o.stop_time, "must be finite (s)");
+  if (!std::isfinite(o.stop_time)) return valueError("--stop", o.stop_time, "must be finite (s)");
   if (o.pushes.size() > 64) {
-    return optionError("--push", static_cast<double>(o.pushes.size()), "at most 64 pushes");
+    return valueError("--push", static_cast<double>(o.pushes.size()), "at most 64 pushes");
   }
   for (std::size_t i = 0; i < o.pushes.size(); ++i) {
     const mujoco::Push& p = o.pushes[i];
     const std::string name = "--push[" + std::to_string(i) + "]";
     if (auto e = checkRange(name + ".time", p.start, 0, o.duration, "s, within the run")) return e;
     if (!std::isfinite(p.duration) || p.duration <= 0 || p.duration > 10) {
-      return optionError(name + ".duration", p.duration, "must be in (0, 10] (s)");
+      return valueError(name + ".duration", p.duration, "must be in (0, 10] (s)");
     }
     for (int j = 0; j < 3; ++j) {
       if (!std::isfinite(p.force_world(j))) {
-        return optionError(name + ".force", p.force_world(j), "must be finite (N)");
+        return valueError(name + ".force", p.force_world(j), "must be finite (N)");
       }
     }
     if (p.force_world.norm() > 1000) {
-      return optionError(name + ".force", p.force_world.norm(), "|F| must be <= 1000 (N)");
+      return valueError(name + ".force", p.force_world.norm(), "|F| must be <= 1000 (N)");
     }
   }
   if (o.pendulum) {
@@ -85,7 +82,7 @@ std::optional<Error> validate(const MujocoWalkOptions& o) {
     }
     // The upper bound depends on the pendulum's geometry: mujoco::validate checks it.
     if (!std::isfinite(o.pendulum->momentum) || o.pendulum->momentum <= 0) {
-      return optionError("--pendulum.momentum", o.pendulum->momentum, "must be > 0 (N s)");
+      return valueError("--pendulum.momentum", o.pendulum->momentum, "must be > 0 (N s)");
     }
   }
   if (o.beam) {
@@ -96,7 +93,7 @@ std::optional<Error> validate(const MujocoWalkOptions& o) {
       return e;
     }
     if (!std::isfinite(o.beam->length) || o.beam->length <= 0 || o.beam->length > 10) {
-      return optionError("--beam.length", o.beam->length, "must be in (0, 10] (m)");
+      return valueError("--beam.length", o.beam->length, "must be in (0, 10] (m)");
     }
   }
   const auto noise = [](const char* flag, const std::optional<double>& v, double max,

@@ -7,59 +7,54 @@
 #include <string>
 #include <utility>
 
+#include "rstep/core/validation.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/sim/lipm_robot.hpp"
 
 namespace rstep::experiments {
-namespace {
-
-Error optionError(const std::string& name, double value, const std::string& allowed) {
-  return Error{name, formatValue(value), allowed};
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<Error> validate(const WalkOptions& o) {
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(o.speed(i)) || std::abs(o.speed(i)) > 10.0) {
-      return optionError("--speed[" + std::to_string(i) + "]", o.speed(i),
-                         "must be finite and in [-10, 10] (m/s, m/s, rad/s)");
+      return valueError("--speed[" + std::to_string(i) + "]", o.speed(i),
+                        "must be finite and in [-10, 10] (m/s, m/s, rad/s)");
     }
   }
   if (!std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600) {
-    return optionError("--duration", o.duration, "must be in (0, 3600] (s)");
+    return valueError("--duration", o.duration, "must be in (0, 3600] (s)");
   }
   if (!std::isfinite(o.start_time) || o.start_time < 0 || o.start_time > o.duration) {
-    return optionError("start_time", o.start_time, "must be in [0, duration] (s)");
+    return valueError("start_time", o.start_time, "must be in [0, duration] (s)");
   }
-  if (!std::isfinite(o.stop_time)) return optionError("--stop", o.stop_time, "must be finite (s)");
+  if (!std::isfinite(o.stop_time)) return valueError("--stop", o.stop_time, "must be finite (s)");
   if (static_cast<int>(o.pushes.size()) > sim::LipmPlantParameters::kMaxPushes) {
-    return optionError(
+    return valueError(
         "--push", static_cast<double>(o.pushes.size()),
         "at most " + std::to_string(sim::LipmPlantParameters::kMaxPushes) + " pushes");
   }
   for (std::size_t i = 0; i < o.pushes.size(); ++i) {
     if (auto e = sim::validate(o.pushes[i], static_cast<int>(i))) return e;
     if (o.pushes[i].time > o.duration) {
-      return optionError("--push[" + std::to_string(i) + "].time", o.pushes[i].time,
-                         "must be within the run, [0, " + formatValue(o.duration) + "] (s)");
+      return valueError("--push[" + std::to_string(i) + "].time", o.pushes[i].time,
+                        "must be within the run, [0, " + formatValue(o.duration) + "] (s)");
     }
   }
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(o.com_noise_std(i)) || o.com_noise_std(i) < 0 || o.com_noise_std(i) > 0.1)
-      return optionError("--com-noise", o.com_noise_std(i), "must be in [0, 0.1] (m)");
+      return valueError("--com-noise", o.com_noise_std(i), "must be in [0, 0.1] (m)");
     if (!std::isfinite(o.zmp_noise_std(i)) || o.zmp_noise_std(i) < 0 || o.zmp_noise_std(i) > 0.1)
-      return optionError("--zmp-noise", o.zmp_noise_std(i), "must be in [0, 0.1] (m)");
+      return valueError("--zmp-noise", o.zmp_noise_std(i), "must be in [0, 0.1] (m)");
     if (!std::isfinite(o.gyro_noise_std(i)) || o.gyro_noise_std(i) < 0 || o.gyro_noise_std(i) > 1)
-      return optionError("--gyro-noise", o.gyro_noise_std(i), "must be in [0, 1] (rad/s)");
+      return valueError("--gyro-noise", o.gyro_noise_std(i), "must be in [0, 1] (rad/s)");
   }
   if (o.delay_frames < 0 || o.delay_frames > sim::LipmPlantParameters::kMaxDelay) {
-    return optionError(
+    return valueError(
         "--delay", o.delay_frames,
         "must be in 0.." + std::to_string(sim::LipmPlantParameters::kMaxDelay) + " (frames)");
   }
   if (!std::isfinite(o.after_fall) || o.after_fall < 0 || o.after_fall > 60) {
-    return optionError("after_fall", o.after_fall, "must be in [0, 60] (s)");
+    return valueError("after_fall", o.after_fall, "must be in [0, 60] (s)");
   }
   return std::nullopt;
 }

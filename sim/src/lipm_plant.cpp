@@ -5,35 +5,22 @@
 #include <limits>
 #include <string>
 
+#include "rstep/core/validation.hpp"
+
 namespace rstep::sim {
-namespace {
-
-std::optional<Error> positive(const char* name, double value, const char* unit) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    return Error{name, formatValue(value), std::string("must be finite and > 0 (") + unit + ")"};
-  }
-  return std::nullopt;
-}
-std::optional<Error> nonNegative(const std::string& name, double value, const char* unit) {
-  if (!std::isfinite(value) || value < 0.0) {
-    return Error{name, formatValue(value), std::string("must be finite and >= 0 (") + unit + ")"};
-  }
-  return std::nullopt;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<Error> validate(const LipmPlantParameters& p) {
-  if (auto e = positive("plant.g", p.g, "m/s^2")) return e;
-  if (auto e = positive("plant.zc", p.zc, "m")) return e;
-  if (auto e = positive("plant.dt", p.dt, "s")) return e;
-  if (auto e = positive("plant.mass", p.mass, "kg")) return e;
-  if (auto e = nonNegative("plant.com_noise_std_x", p.com_noise_std.x(), "m")) return e;
-  if (auto e = nonNegative("plant.com_noise_std_y", p.com_noise_std.y(), "m")) return e;
-  if (auto e = nonNegative("plant.gyro_noise_std_x", p.gyro_noise_std.x(), "rad/s")) return e;
-  if (auto e = nonNegative("plant.gyro_noise_std_y", p.gyro_noise_std.y(), "rad/s")) return e;
-  if (auto e = nonNegative("plant.zmp_noise_std_x", p.zmp_noise_std.x(), "m")) return e;
-  if (auto e = nonNegative("plant.zmp_noise_std_y", p.zmp_noise_std.y(), "m")) return e;
+  if (auto e = checkPositive("plant.g", p.g, "m/s^2")) return e;
+  if (auto e = checkPositive("plant.zc", p.zc, "m")) return e;
+  if (auto e = checkPositive("plant.dt", p.dt, "s")) return e;
+  if (auto e = checkPositive("plant.mass", p.mass, "kg")) return e;
+  if (auto e = checkNonNegative("plant.com_noise_std_x", p.com_noise_std.x(), "m")) return e;
+  if (auto e = checkNonNegative("plant.com_noise_std_y", p.com_noise_std.y(), "m")) return e;
+  if (auto e = checkNonNegative("plant.gyro_noise_std_x", p.gyro_noise_std.x(), "rad/s")) return e;
+  if (auto e = checkNonNegative("plant.gyro_noise_std_y", p.gyro_noise_std.y(), "rad/s")) return e;
+  if (auto e = checkNonNegative("plant.zmp_noise_std_x", p.zmp_noise_std.x(), "m")) return e;
+  if (auto e = checkNonNegative("plant.zmp_noise_std_y", p.zmp_noise_std.y(), "m")) return e;
   if (p.delay_frames < 0 || p.delay_frames > LipmPlantParameters::kMaxDelay) {
     return Error{
         "plant.delay_frames", std::to_string(p.delay_frames),
@@ -44,9 +31,9 @@ std::optional<Error> validate(const LipmPlantParameters& p) {
     return Error{"plant.fall_criterion", std::to_string(static_cast<int>(p.fall_criterion)),
                  "must be zmp, capture_point or either"};
   }
-  if (auto e = nonNegative("plant.zmp_tolerance", p.zmp_tolerance, "m")) return e;
-  if (auto e = nonNegative("plant.capture_margin", p.capture_margin, "m")) return e;
-  if (auto e = nonNegative("plant.capture_time", p.capture_time, "s")) return e;
+  if (auto e = checkNonNegative("plant.zmp_tolerance", p.zmp_tolerance, "m")) return e;
+  if (auto e = checkNonNegative("plant.capture_margin", p.capture_margin, "m")) return e;
+  if (auto e = checkNonNegative("plant.capture_time", p.capture_time, "s")) return e;
   return std::nullopt;
 }
 
@@ -59,7 +46,7 @@ std::optional<Error> validate(const Push& push, int index) {
     return Error{name + ".kind", std::to_string(static_cast<int>(push.kind)),
                  "must be velocity_change, impulse or force"};
   }
-  if (auto e = nonNegative(name + ".time", push.time, "s")) return e;
+  if (auto e = checkNonNegative(name + ".time", push.time, "s")) return e;
   if (!push.value.allFinite()) {
     return Error{name + ".value", "not finite", "must be finite (m/s, N s or N by kind)"};
   }
