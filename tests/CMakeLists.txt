@@ -26,8 +26,8 @@ rstep_test(test_core
   test_preview_controller.cpp
   test_step_modifier.cpp
 )
-# Counts heap allocations by replacing the global operator new: its own executable.
-rstep_test(test_realtime test_realtime.cpp)
+# The real-time path of the controller allocates nothing (support/counting_new.cpp's counter).
+rstep_alloc_test(test_realtime test_realtime.cpp)
 # The counter of the rstep_alloc_test executables sees operator new, malloc and Eigen.
 rstep_alloc_test(test_allocation_counter support/test_counting_new.cpp)
 

@@ -1,244 +1,47 @@
 // The real-time path never allocates: PreviewController::step/pushReference/reset,
-// AxisController::step, the PreviewBuffer operations and StepModifier::decide.
-//
-// This executable replaces the global operator new/delete (every usual overload) with versions
-// that count calls while a flag is on and use std::malloc/std::free underneath (so it works
-// under AddressSanitizer, whose malloc then sees every allocation). Eigen allocates dynamic
-// matrices with std::malloc directly, not with operator new; so, where it is safe (glibc, no
-// sanitizer), malloc/calloc/realloc/free and the aligned variants are interposed as well and
-// forwarded to glibc's __libc_* entry points.
+// AxisController::step, the PreviewBuffer operations and StepModifier::decide. Counted by
+// tests/support/counting_new.cpp (operator new and delete, and with glibc without a sanitizer
+// the malloc family, which Eigen uses).
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <array>
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <span>
 #include <utility>
 #include <vector>
 
+#include "counting_new.hpp"
 #include "rstep/core/axis_controller.hpp"
 #include "rstep/core/preview_buffer.hpp"
 #include "rstep/core/preview_controller.hpp"
 #include "rstep/core/step_modifier.hpp"
 #include "test_support.hpp"
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || \
-    __has_feature(thread_sanitizer)
-#define RSTEP_TEST_SANITIZER 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RSTEP_TEST_SANITIZER 1
-#endif
-#if defined(__GLIBC__) && !defined(RSTEP_TEST_SANITIZER)
-#define RSTEP_TEST_COUNT_MALLOC 1
-#endif
-
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_new{0};     // operator new / new[] while counting
-std::atomic<long> g_delete{0};  // operator delete / delete[] of a non-null pointer
-std::atomic<long> g_malloc{0};  // malloc family (only with RSTEP_TEST_COUNT_MALLOC)
-std::atomic<long> g_free{0};
-
-void noteNew() {
-  if (g_counting.load(std::memory_order_relaxed)) g_new.fetch_add(1, std::memory_order_relaxed);
-}
-void noteDelete(void* p) {
-  if (p != nullptr && g_counting.load(std::memory_order_relaxed)) {
-    g_delete.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-void* allocate(std::size_t size) noexcept {
-  noteNew();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* allocateAligned(std::size_t size, std::align_val_t align) noexcept {
-  noteNew();
-  const auto a = static_cast<std::size_t>(align);
-  const std::size_t rounded = (size == 0 ? a : (size + a - 1) / a * a);  // aligned_alloc's rule
-  return std::aligned_alloc(a, rounded);
-}
-void* orThrow(void* p) {
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void release(void* p) noexcept {
-  noteDelete(p);
-  std::free(p);
-}
-
-}  // namespace
-
-// ---- Replacement of the global allocation functions -------------------------------------------
-
-void* operator new(std::size_t size) { return orThrow(allocate(size)); }
-void* operator new[](std::size_t size) { return orThrow(allocate(size)); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return allocate(size); }
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return allocate(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  return orThrow(allocateAligned(size, align));
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return orThrow(allocateAligned(size, align));
-}
-void* operator new(std::size_t size, std::align_val_t align, const std::nothrow_t&) noexcept {
-  return allocateAligned(size, align);
-}
-void* operator new[](std::size_t size, std::align_val_t align, const std::nothrow_t&) noexcept {
-  return allocateAligned(size, align);
-}
-
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
-
-#ifdef RSTEP_TEST_COUNT_MALLOC
-// glibc's own entry points, which its malloc/free are aliases of.
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;
-void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-void* __libc_realloc(void* p, std::size_t size) noexcept;
-void* __libc_memalign(std::size_t align, std::size_t size) noexcept;
-void __libc_free(void* p) noexcept;
-}
-
-namespace {
-void noteMalloc() {
-  if (g_counting.load(std::memory_order_relaxed)) g_malloc.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  noteMalloc();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  noteMalloc();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  noteMalloc();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t align, std::size_t size) noexcept {
-  noteMalloc();
-  return __libc_memalign(align, size);
-}
-void* memalign(std::size_t align, std::size_t size) noexcept {
-  noteMalloc();
-  return __libc_memalign(align, size);
-}
-int posix_memalign(void** out, std::size_t align, std::size_t size) noexcept {
-  noteMalloc();
-  if (align < sizeof(void*) || (align & (align - 1)) != 0) return EINVAL;
-  void* p = __libc_memalign(align, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-void free(void* p) noexcept {
-  if (p != nullptr && g_counting.load(std::memory_order_relaxed)) {
-    g_free.fetch_add(1, std::memory_order_relaxed);
-  }
-  __libc_free(p);
-}
-}
-#endif
-
 namespace rstep {
 namespace {
 
-// Keeps the optimiser from removing an allocation whose result is otherwise unused.
-template <class T>
-void escape(T* p) {
-  asm volatile("" : : "g"(p) : "memory");
-}
-
+// Allocations and releases between startCounting() and stopCounting().
 struct Counts {
-  long news = 0, deletes = 0, mallocs = 0, frees = 0;
-  [[nodiscard]] long total() const { return news + deletes + mallocs + frees; }
+  long allocations = 0, releases = 0;
+  [[nodiscard]] long total() const { return allocations + releases; }
 };
 
-void startCounting() {
-  g_new = 0;
-  g_delete = 0;
-  g_malloc = 0;
-  g_free = 0;
-  g_counting = true;
-}
+Counts g_start;
+
+void startCounting() { g_start = {rstep::test::allocationCount(), rstep::test::releaseCount()}; }
 Counts stopCounting() {
-  g_counting = false;
-  return {g_new.load(), g_delete.load(), g_malloc.load(), g_free.load()};
+  return {rstep::test::allocationCount() - g_start.allocations,
+          rstep::test::releaseCount() - g_start.releases};
 }
 
 ::testing::AssertionResult noAllocation(const Counts& c) {
   if (c.total() == 0) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure()
-         << c.news << " operator new, " << c.deletes << " operator delete, " << c.mallocs
-         << " malloc, " << c.frees << " free";
-}
-
-// ---- The counter itself -------------------------------------------------------------------
-
-TEST(NoAlloc, CounterSeesOperatorNew) {
-  startCounting();
-  {
-    std::vector<double> v(100, 1.0);
-    escape(v.data());
-  }
-  auto* aligned = new (std::align_val_t{64}) double[8];
-  escape(aligned);
-  ::operator delete[](aligned, std::align_val_t{64});
-  auto* nothrow = new (std::nothrow) int(3);
-  escape(nothrow);
-  delete nothrow;
-  const Counts c = stopCounting();
-  EXPECT_GE(c.news, 3);
-  EXPECT_GE(c.deletes, 3);
-  EXPECT_FALSE(noAllocation(c));
-  // Off: nothing is counted.
-  std::vector<double> after(10);
-  escape(after.data());
-  EXPECT_EQ(g_new.load(), c.news);
-}
-
-TEST(NoAlloc, CounterSeesMallocOfEigen) {
-#ifdef RSTEP_TEST_COUNT_MALLOC
-  startCounting();
-  {
-    Eigen::MatrixXd m = Eigen::MatrixXd::Identity(10, 10);  // Eigen: std::malloc, not new
-    escape(m.data());
-  }
-  void* raw = std::malloc(16);
-  escape(raw);
-  std::free(raw);
-  const Counts c = stopCounting();
-  EXPECT_GE(c.mallocs, 2);
-  EXPECT_GE(c.frees, 2);
-#else
-  GTEST_SKIP() << "malloc is not interposed under a sanitizer or without glibc: only operator "
-                  "new is counted in this build";
-#endif
+         << c.allocations << " allocations, " << c.releases << " releases";
 }
 
 // ---- The real-time path -------------------------------------------------------------------

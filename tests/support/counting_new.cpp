@@ -25,8 +25,12 @@
 namespace {
 
 std::atomic<long> g_allocations{0};
+std::atomic<long> g_releases{0};
 
 void note() noexcept { g_allocations.fetch_add(1, std::memory_order_relaxed); }
+void noteRelease(const void* p) noexcept {
+  if (p != nullptr) g_releases.fetch_add(1, std::memory_order_relaxed);
+}
 
 }  // namespace
 
@@ -66,7 +70,10 @@ int posix_memalign(void** out, std::size_t align, std::size_t size) noexcept {
   *out = p;
   return 0;
 }
-void free(void* p) noexcept { __libc_free(p); }
+void free(void* p) noexcept {
+  noteRelease(p);
+  __libc_free(p);
+}
 }
 #endif
 
@@ -91,6 +98,7 @@ void* rawAllocateAligned(std::size_t size, std::size_t a) noexcept {
 }
 
 void rawFree(void* p) noexcept {
+  noteRelease(p);
 #ifdef RSTEP_TEST_COUNT_MALLOC
   __libc_free(p);
 #else
@@ -113,6 +121,7 @@ void* countedAligned(std::size_t size, std::align_val_t alignment) {
 }  // namespace
 
 long rstep::test::allocationCount() noexcept { return g_allocations.load(); }
+long rstep::test::releaseCount() noexcept { return g_releases.load(); }
 
 bool rstep::test::countsMalloc() noexcept {
 #ifdef RSTEP_TEST_COUNT_MALLOC

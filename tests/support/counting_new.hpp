@@ -11,6 +11,10 @@ namespace rstep::test {
 /// malloc-family calls (thread-safe).
 long allocationCount() noexcept;
 
+/// Number of releases of a non-null pointer so far: operator delete and, where countsMalloc(),
+/// free (a release is no more real-time safe than an allocation).
+long releaseCount() noexcept;
+
 /// Whether the malloc family is counted (glibc without a sanitizer; otherwise only operator
 /// new is, as a sanitizer interposes malloc itself).
 bool countsMalloc() noexcept;

@@ -24,6 +24,10 @@ TEST(AllocationCounter, SeesOperatorNew) {
   std::vector<double> v(10);
   escape(v.data());
   EXPECT_EQ(allocationCount() - before, 2);
+  const long released = releaseCount();
+  p.reset();
+  std::vector<double>().swap(v);
+  EXPECT_EQ(releaseCount() - released, 2);
 }
 
 TEST(AllocationCounter, SeesTheMallocFamilyAndEigensDynamicMatrices) {
@@ -37,10 +41,12 @@ TEST(AllocationCounter, SeesTheMallocFamilyAndEigensDynamicMatrices) {
   escape(p);
   void* a = std::aligned_alloc(64, 128);
   escape(a);
+  const long released = releaseCount();
   std::free(p);
   std::free(q);
   std::free(a);
   EXPECT_EQ(allocationCount() - before, 4);
+  EXPECT_EQ(releaseCount() - released, 3);
 
   before = allocationCount();
   Eigen::VectorXd x = Eigen::VectorXd::Ones(100);
