@@ -3,12 +3,15 @@ include(GoogleTest)
 # Path of the shared data (the published example's input), beside the checkout.
 get_filename_component(RSTEP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
+# Each test carries its executable's name without "test_" as label (`ctest -L engine_parts`)
+# and a timeout well above its longest run (the demo: about 70 s in Release, minutes with ASan).
 function(rstep_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE rstep::core GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${RSTEP_WARNINGS})
   target_compile_definitions(${name} PRIVATE RSTEP_SHARED_DIR="${RSTEP_SHARED_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  string(REGEX REPLACE "^test_" "" label "${name}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${label}" TIMEOUT 900)
 endfunction()
 
 # An "allocates nothing" test: its own executable, with the global operator new and the
