@@ -61,6 +61,33 @@ std::optional<Error> validate(const PreviewParameters& p) {
   return std::nullopt;
 }
 
+namespace {
+
+/// Observer (8): L = dlqr(A0^T, Cm^T, Ql, RO)^T; and the same with the CoM velocity measured
+/// too (Cm = I, RO extended by rv): L_v.
+std::optional<Error> observerGains(const PreviewParameters& parameters, PreviewGains& out) {
+  const Eigen::Matrix3d a0t = out.model.a0.transpose();
+  auto dual = solveDare(a0t, out.model.cm.transpose(), parameters.ql, parameters.ro,
+                        "preview.ql, preview.ro");
+  if (!dual) return dual.error();
+  out.l = dual->k.transpose();
+  out.observer_residual = dual->relative_residual;
+  out.observer_spectral_radius = dual->spectral_radius;
+  Eigen::Matrix3d ro3 = Eigen::Matrix3d::Zero();
+  ro3(0, 0) = parameters.ro(0, 0);
+  ro3(0, 2) = parameters.ro(0, 1);
+  ro3(2, 0) = parameters.ro(1, 0);
+  ro3(2, 2) = parameters.ro(1, 1);
+  ro3(1, 1) = parameters.rv;
+  auto dual3 = solveDare(a0t, Eigen::Matrix3d::Identity(), parameters.ql, ro3,
+                         "preview.ql, preview.ro, preview.rv");
+  if (!dual3) return dual3.error();
+  out.l_velocity = dual3->k.transpose();
+  return std::nullopt;
+}
+
+}  // namespace
+
 Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) {
   if (auto e = validate(parameters)) return *e;
   const int n = parameters.preview;
@@ -134,25 +161,7 @@ Expected<PreviewGains> computePreviewGains(const PreviewParameters& parameters) 
     }
   }
 
-  // Observer (8): L = dlqr(A0^T, Cm^T, Ql, RO)^T.
-  auto dual = solveDare(a0.transpose(), out.model.cm.transpose(), parameters.ql, parameters.ro,
-                        "preview.ql, preview.ro");
-  if (!dual) return dual.error();
-  out.l = dual->k.transpose();
-  out.observer_residual = dual->relative_residual;
-  out.observer_spectral_radius = dual->spectral_radius;
-  // The same with the CoM velocity measured too: Cm = I, RO extended by rv.
-  Eigen::Matrix3d ro3 = Eigen::Matrix3d::Zero();
-  ro3(0, 0) = parameters.ro(0, 0);
-  ro3(0, 2) = parameters.ro(0, 1);
-  ro3(2, 0) = parameters.ro(1, 0);
-  ro3(2, 2) = parameters.ro(1, 1);
-  ro3(1, 1) = parameters.rv;
-  auto dual3 = solveDare(a0.transpose(), Eigen::Matrix3d::Identity(), parameters.ql, ro3,
-                         "preview.ql, preview.ro, preview.rv");
-  if (!dual3) return dual3.error();
-  out.l_velocity = dual3->k.transpose();
-
+  if (auto e = observerGains(parameters, out)) return *e;
   if (!out.gd.allFinite() || !out.gx.allFinite() || !std::isfinite(out.gi) || !out.l.allFinite() ||
       !out.l_velocity.allFinite() || !out.ge_table.allFinite()) {
     return Error{"preview", "non-finite gains", "the parameters must give finite gains"};
