@@ -58,10 +58,7 @@ std::optional<Error> validate(const SensorParameters& p) {
     return e;
   if (auto e = checkPositive("sensors.max_acceleration", p.max_acceleration, "m/s^2")) return e;
   if (auto e = checkPositive("sensors.max_fsr_force", p.max_fsr_force, "N")) return e;
-  if (!std::isfinite(p.min_foot_load) || p.min_foot_load < 0.0) {
-    return Error{"sensors.min_foot_load", formatValue(p.min_foot_load),
-                 "must be finite and >= 0 (N)"};
-  }
+  if (auto e = checkNonNegative("sensors.min_foot_load", p.min_foot_load, "N")) return e;
   return std::nullopt;
 }
 
