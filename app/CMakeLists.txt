@@ -1,6 +1,6 @@
 # The rstep command-line program.
 add_executable(rstep main.cpp cmd_gains.cpp cmd_lipm_example.cpp cmd_demo.cpp cmd_walk.cpp
-                     cmd_experiment.cpp cmd_envelope.cpp)
+                     cmd_experiment.cpp cmd_envelope.cpp cmd_config.cpp)
 target_link_libraries(rstep PRIVATE rstep::experiments rstep::config CLI11::CLI11)
 target_compile_options(rstep PRIVATE ${RSTEP_WARNINGS})
 # RSTEP_SOURCE_DIR: `rstep demo` looks for ../shared beside the source tree as well as beside

@@ -37,6 +37,8 @@ Command addGainsCommand(CLI::App& parent);
 Command addLipmExampleCommand(CLI::App& parent);
 Command addDemoCommand(CLI::App& parent);
 Command addWalkCommand(CLI::App& parent);
+/// `rstep config` (app/cmd_config.cpp): the engine parameters' defaults, a file checked or printed.
+Command addConfigCommand(CLI::App& parent);
 /// `rstep experiment <name>` (app/cmd_experiment.cpp): timing (app/cmd_timing.cpp, built with
 /// rstep_mpc), push, pendulum and beam (app/cmd_experiment_trials.cpp, built with
 /// rstep_mujoco_experiments).

@@ -39,7 +39,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(0, 1);
   app.footer("Every flag, output and exit code: docs/commands.md");
   std::vector<Command> commands{addGainsCommand(app), addLipmExampleCommand(app),
-                                addDemoCommand(app), addWalkCommand(app)};
+                                addDemoCommand(app), addWalkCommand(app), addConfigCommand(app)};
   commands.push_back(addExperimentCommand(app));
   try {
     app.parse(argc, argv);

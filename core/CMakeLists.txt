@@ -14,6 +14,7 @@ add_library(rstep_core
   src/step_modifier.cpp
   src/swing_leg.cpp
   src/validation.cpp
+  src/parameter_declaration.cpp
   src/orientation_controller.cpp
   src/sensor_processing.cpp
   src/walking_parameters.cpp

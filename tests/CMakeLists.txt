@@ -28,6 +28,7 @@ rstep_test(test_core
   test_axis_controller.cpp
   test_preview_controller.cpp
   test_step_modifier.cpp
+  test_parameter_declaration.cpp
 )
 # The real-time path of the controller allocates nothing (support/counting_new.cpp's counter).
 rstep_alloc_test(test_realtime test_realtime.cpp)

@@ -139,6 +139,36 @@ TEST(CliGains, HelpExits0AndListsTheFlags) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// rstep config
+
+TEST(CliConfig, DefaultsAreTheShippedDefaultFile) {
+  const Outcome r = rstep("config --defaults");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, readFile(RSTEP_SOURCE_DIR "/data/engine/default.yaml"));
+}
+
+TEST(CliConfig, ChecksAFileAndPrintsItsEffectiveParameters) {
+  const std::string shipped = RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml";
+  const Outcome ok = rstep("config --check " + shipped);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.out, shipped + ": ok\n");
+  const Outcome printed = rstep("config --print " + shipped);
+  EXPECT_EQ(printed.exit_code, 0) << printed.err;
+  EXPECT_NE(printed.out.find("dead_band: 0.01"), std::string::npos) << printed.out;
+
+  TempDir dir;
+  const std::string bad = (dir.path() / "bad.yaml").string();
+  std::ofstream(bad) << "preview:\n  zc: 0.26\nsensors:\n  delay_frames: 40\n";
+  const Outcome refused = rstep("config --check " + bad);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.out, "");
+  EXPECT_EQ(refused.err, "rstep config: sensors.delay_frames = 40 (" + bad +
+                             " line 4): must be an integer in 0..32 (frames)\n");
+  EXPECT_EQ(rstep("config").exit_code, 2);
+  EXPECT_EQ(rstep("config --defaults --markdown").exit_code, 2);
+}
+
+// ---------------------------------------------------------------------------------------------
 // rstep lipm-example
 
 TEST(CliLipmExample, WritesTheCsvAndTheSummaryAndWarnsWithoutGnuplot) {

@@ -19,6 +19,7 @@ namespace {
 using detail::dotted;
 using detail::Failure;
 using detail::MapReader;
+using detail::nodeOf;
 using detail::Source;
 
 LinkMass readLink(MapReader m) {
@@ -104,24 +105,6 @@ RobotDescription readDescription(MapReader root) {
 
   root.finish();
   return d;
-}
-
-/// The node of a dotted name (as far as it exists), for the line of a validation error.
-// (YAML::Node assignment writes through to the referenced node: reset() rebinds instead.)
-YAML::Node nodeOf(const YAML::Node& root, const std::string& name) {
-  YAML::Node node;
-  node.reset(root);
-  std::size_t begin = 0;
-  while (begin < name.size()) {
-    std::size_t end = name.find('.', begin);
-    if (end == std::string::npos) end = name.size();
-    const std::string key = name.substr(begin, end - begin);
-    const YAML::Node& map = node;
-    if (!map.IsMap() || !map[key].IsDefined()) break;
-    node.reset(map[key]);
-    begin = end + 1;
-  }
-  return node;
 }
 
 }  // namespace

@@ -165,15 +165,32 @@ class MapReader {
   void set(std::string_view key, std::string_view unit, Eigen::Matrix<double, N, 1>& target) {
     if (optional(key).IsDefined()) target = vector<N>(key, unit);
   }
+  /// An optional list of `size` numbers written to data[i * stride].
+  void set(std::string_view key, std::string_view unit, double* data, int size, int stride) {
+    const YAML::Node child = optional(key);
+    if (!child.IsDefined()) return;
+    const std::string name = dotted(name_, key);
+    if (!child.IsSequence() || child.size() != static_cast<std::size_t>(size)) {
+      throw Failure{Error{name, source_.shown(child),
+                          "must be a list of " + std::to_string(size) + " numbers (" +
+                              std::string(unit.empty() ? "-" : unit) + ")"}};
+    }
+    for (int i = 0; i < size; ++i) {
+      data[i * stride] =
+          toNumber(child[static_cast<std::size_t>(i)], name + "[" + std::to_string(i) + "]", unit);
+    }
+  }
   /// An optional text that must be one of `choices`; returns its index, or -1 if absent.
   int choice(std::string_view key, std::initializer_list<std::string_view> choices) {
+    return choice(key, choices.begin(), choices.size());
+  }
+  int choice(std::string_view key, const std::string_view* choices, std::size_t count) {
     const YAML::Node child = optional(key);
     if (!child.IsDefined()) return -1;
     std::string allowed = "must be one of";
-    int i = 0;
-    for (std::string_view c : choices) {
-      if (child.IsScalar() && child.Scalar() == c) return i;
-      allowed += (i++ ? ", " : " ") + std::string(c);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (child.IsScalar() && child.Scalar() == choices[i]) return static_cast<int>(i);
+      allowed += (i ? ", " : " ") + std::string(choices[i]);
     }
     throw Failure{Error{dotted(name_, key), source_.shown(child), allowed}};
   }
@@ -215,6 +232,25 @@ class MapReader {
   std::string name_;
   std::vector<std::string> seen_;
 };
+
+/// The node of a dotted name (as far as it exists), for the line of a validation error.
+// (YAML::Node assignment writes through to the referenced node: reset() rebinds instead.)
+inline YAML::Node nodeOf(const YAML::Node& root, const std::string& name) {
+  YAML::Node node;
+  node.reset(root);
+  std::size_t begin = 0;
+  while (begin < name.size()) {
+    std::size_t end = name.find_first_of(".[", begin);
+    if (end == std::string::npos) end = name.size();
+    const std::string key = name.substr(begin, end - begin);
+    const YAML::Node& map = node;
+    if (!map.IsMap() || !map[key].IsDefined()) break;
+    node.reset(map[key]);
+    if (end < name.size() && name[end] == '[') break;
+    begin = end + 1;
+  }
+  return node;
+}
 
 /// Parses YAML text into a node, or the error naming the source, line and column.
 inline std::optional<Error> loadYaml(std::string_view yaml, std::string_view source,

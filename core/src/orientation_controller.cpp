@@ -6,14 +6,7 @@
 namespace rstep {
 
 std::optional<Error> validate(const OrientationParameters& p) {
-  if (!std::isfinite(p.gamma1) || p.gamma1 <= 0.0 || p.gamma1 >= 1.0) {
-    return Error{"orientation.gamma1", formatValue(p.gamma1),
-                 "must be finite and in (0, 1) (decay per frame)"};
-  }
-  if (!std::isfinite(p.gamma2) || p.gamma2 < 0.0) {
-    return Error{"orientation.gamma2", formatValue(p.gamma2), "must be finite and >= 0 (m/rad)"};
-  }
-  return std::nullopt;
+  return checkDeclared(p, "orientation");
 }
 
 Eigen::Matrix3d bodyRotation(const Eigen::Vector2d& body_angle) noexcept {

@@ -39,26 +39,10 @@ std::optional<Error> definite(const char* name, const Eigen::MatrixXd& m, bool s
 }  // namespace
 
 std::optional<Error> validate(const PreviewParameters& p) {
-  if (auto e = checkPositive("preview.g", p.g, "m/s^2")) return e;
-  if (auto e = checkPositive("preview.zc", p.zc, "m")) return e;
-  if (auto e = checkPositive("preview.dt", p.dt, "s")) return e;
-  if (p.preview < 2 || p.preview > 10000) {
-    return Error{"preview.preview", std::to_string(p.preview),
-                 "must be an integer in 2..10000 (frames)"};
-  }
-  // qe = 0 leaves the integrator of the augmented system unpenalised on the unit circle: no
-  // stabilising solution exists, so it is refused here with its own name and value.
-  if (!(std::isfinite(p.qe) && p.qe > 0)) {
-    return Error{"preview.qe", formatValue(p.qe),
-                 "must be finite and > 0 (weight; qe = 0 leaves the integrated ZMP error "
-                 "unpenalised and the controller has no stabilising solution)"};
-  }
-  if (auto e = checkNonNegative("preview.qx", p.qx, "weight")) return e;
-  if (auto e = checkPositive("preview.r", p.r, "weight")) return e;
+  // The declarations see the diagonals only; the whole matrices must be (semi)definite.
   if (auto e = definite("preview.ql", p.ql, false)) return e;
   if (auto e = definite("preview.ro", p.ro, true)) return e;
-  if (auto e = checkPositive("preview.rv", p.rv, "weight")) return e;
-  return std::nullopt;
+  return checkDeclared(p, "preview");
 }
 
 namespace {

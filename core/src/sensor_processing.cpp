@@ -21,46 +21,7 @@ bool withinRange(const Eigen::Vector3d& v, double limit) noexcept {
 
 }  // namespace
 
-std::optional<Error> validate(const SensorParameters& p) {
-  if (p.delay_frames < 0 || p.delay_frames > SensorParameters::kMaxDelay) {
-    return Error{
-        "sensors.delay_frames", std::to_string(p.delay_frames),
-        "must be an integer in 0.." + std::to_string(SensorParameters::kMaxDelay) + " (frames)"};
-  }
-  if (p.pivot != ComPivot::kSupportFoot && p.pivot != ComPivot::kUnderCom) {
-    return Error{"sensors.pivot", std::to_string(static_cast<int>(p.pivot)),
-                 "must be support_foot or under_com"};
-  }
-  if (p.tilt_source != TiltSource::kTorso && p.tilt_source != TiltSource::kSupportSole) {
-    return Error{"sensors.tilt_source", std::to_string(static_cast<int>(p.tilt_source)),
-                 "must be torso or support_sole"};
-  }
-  if (auto e = checkPositive("sensors.control_period", p.control_period, "s")) return e;
-  for (const auto& [name, value] :
-       {std::pair{"sensors.com_filter_time", p.com_filter_time},
-        std::pair{"sensors.zmp_filter_time", p.zmp_filter_time},
-        std::pair{"sensors.velocity_filter_time", p.velocity_filter_time}}) {
-    if (!std::isfinite(value) || value < 0.0 || value > 10.0) {
-      return Error{name, formatValue(value), "must be in [0, 10] (s)"};
-    }
-  }
-  if (auto e = checkPositive("sensors.max_joint_angle", p.max_joint_angle, "rad")) return e;
-  if (!std::isfinite(p.max_body_angle) || p.max_body_angle <= 0.0 ||
-      p.max_body_angle > std::numbers::pi) {
-    return Error{"sensors.max_body_angle", formatValue(p.max_body_angle),
-                 "must be in (0, pi] (rad)"};
-  }
-  if (p.max_hold_frames < 0) {
-    return Error{"sensors.max_hold_frames", std::to_string(p.max_hold_frames),
-                 "must be an integer >= 0 (frames)"};
-  }
-  if (auto e = checkPositive("sensors.max_angular_velocity", p.max_angular_velocity, "rad/s"))
-    return e;
-  if (auto e = checkPositive("sensors.max_acceleration", p.max_acceleration, "m/s^2")) return e;
-  if (auto e = checkPositive("sensors.max_fsr_force", p.max_fsr_force, "N")) return e;
-  if (auto e = checkNonNegative("sensors.min_foot_load", p.min_foot_load, "N")) return e;
-  return std::nullopt;
-}
+std::optional<Error> validate(const SensorParameters& p) { return checkDeclared(p, "sensors"); }
 
 AxisMeasurement MeasuredState::axisMeasurement(int axis, double observed_com,
                                                double observed_zmp) const noexcept {

@@ -7,23 +7,10 @@
 namespace rstep {
 
 std::optional<Error> validate(const StepModifierParameters& p, int preview) {
-  if (p.kmax < 1 || p.kmax > StepModifierParameters::kMaxSteps) {
-    return Error{"step_modifier.kmax", std::to_string(p.kmax),
-                 "must be an integer in 1.." + std::to_string(StepModifierParameters::kMaxSteps)};
-  }
-  for (int axis = 0; axis < 2; ++axis) {
-    const double m = p.mmax(axis);
-    if (!std::isfinite(m) || m < 0) {
-      return Error{axis == 0 ? "step_modifier.mmax[0]" : "step_modifier.mmax[1]", formatValue(m),
-                   "must be finite and >= 0 (m)"};
-    }
-  }
+  if (auto e = checkDeclared(p, "step_modifier")) return e;
   const std::string window = "2.." + std::to_string(preview + 1) +
                              " (frames; Ge(t0) exists for "
                              "t0 = 2..N+1)";
-  if (!std::isfinite(p.dead_band) || p.dead_band < 0.0 || p.dead_band > 1.0) {
-    return Error{"step_modifier.dead_band", formatValue(p.dead_band), "must be in [0, 1] (m)"};
-  }
   if (p.min_lead < 2 || p.min_lead > preview + 1) {
     return Error{"step_modifier.min_lead", std::to_string(p.min_lead), "must be in " + window};
   }

@@ -76,6 +76,7 @@ double wrapAngle(double angle) noexcept {
 }
 
 std::optional<Error> validate(const SwingParameters& p) {
+  if (auto e = checkDeclared(p, "swing")) return e;
   double previous = 0.0;
   bool any_height = false;
   for (std::size_t i = 0; i < p.forward_fractions.size(); ++i) {
@@ -83,19 +84,12 @@ std::optional<Error> validate(const SwingParameters& p) {
     std::string index = "[";
     index += std::to_string(i);
     index += ']';
-    if (!std::isfinite(f) || f < 0.0 || f > 1.0 || f < previous) {
+    if (f < previous) {
       return Error{"swing.forward_fractions" + index, formatValue(f),
                    "must be finite, in [0, 1] and not below the previous fraction"};
     }
     previous = f;
-    const double h = p.height_fractions[i];
-    if (!std::isfinite(h) || h < 0.0) {
-      return Error{"swing.height_fractions" + index, formatValue(h), "must be finite and >= 0"};
-    }
-    any_height = any_height || h > 0.0;
-  }
-  if (!std::isfinite(p.ramp_fraction) || p.ramp_fraction <= 0.0 || p.ramp_fraction > 0.5) {
-    return Error{"swing.ramp_fraction", formatValue(p.ramp_fraction), "must be in (0, 0.5]"};
+    any_height = any_height || p.height_fractions[i] > 0.0;
   }
   if (!any_height) {
     return Error{"swing.height_fractions", "all 0", "at least one must be > 0 (no lift)"};

@@ -58,6 +58,7 @@ std::optional<Error> validate(const EngineParameters& p) {
   if (auto e = validate(p.swing)) return e;
   if (auto e = validate(p.orientation)) return e;
   if (auto e = validate(p.sensors)) return e;
+  if (auto e = checkDeclared(p, "")) return e;  // the arms, the fall guard and the engine's own
   const double dt = p.preview.dt;
   const auto same = [dt](double other) { return std::abs(other - dt) <= 1e-12 * dt; };
   if (!same(p.walking.frame_period)) {
@@ -67,61 +68,6 @@ std::optional<Error> validate(const EngineParameters& p) {
   if (!same(p.sensors.control_period)) {
     return valueError("sensors.control_period", p.sensors.control_period,
                       "must equal preview.dt = " + formatValue(dt) + " (s)");
-  }
-  const auto finite_angle = [](double v) { return std::isfinite(v) && std::abs(v) <= 2.1; };
-  const std::pair<const char*, double> arm_angles[] = {
-      {"arms.shoulder_pitch", p.arms.shoulder_pitch},
-      {"arms.shoulder_roll", p.arms.shoulder_roll},
-      {"arms.elbow_yaw", p.arms.elbow_yaw},
-      {"arms.elbow_roll", p.arms.elbow_roll},
-      {"arms.wrist_yaw", p.arms.wrist_yaw}};
-  for (const auto& [name, value] : arm_angles) {
-    if (!finite_angle(value))
-      return valueError(name, value, "must be finite and in [-2.1, 2.1] (rad)");
-  }
-  if (!std::isfinite(p.arms.swing_gain) || std::abs(p.arms.swing_gain) > 50.0) {
-    return valueError("arms.swing_gain", p.arms.swing_gain,
-                      "must be finite and in [-50, 50] (rad/m)");
-  }
-  if (p.anti_windup != AntiWindup::kNone && p.anti_windup != AntiWindup::kHeldError &&
-      p.anti_windup != AntiWindup::kFreeze) {
-    return Error{"engine.anti_windup", std::to_string(static_cast<int>(p.anti_windup)),
-                 "must be none, held_error or freeze"};
-  }
-  if (p.step_adjustment != StepAdjustment::kAlgorithm1 &&
-      p.step_adjustment != StepAdjustment::kCapturePoint) {
-    return Error{"engine.step_adjustment", std::to_string(static_cast<int>(p.step_adjustment)),
-                 "must be algorithm1 or capture_point"};
-  }
-  if (p.feedback != FeedbackStructure::kPaper && p.feedback != FeedbackStructure::kAuthors &&
-      p.feedback != FeedbackStructure::kVelocity) {
-    return Error{"engine.feedback", std::to_string(static_cast<int>(p.feedback)),
-                 "must be paper, authors or velocity"};
-  }
-  if (!std::isfinite(p.authors_zmp_ratio) || p.authors_zmp_ratio < 0 || p.authors_zmp_ratio > 1) {
-    return valueError("engine.authors_zmp_ratio", p.authors_zmp_ratio, "must be in [0, 1]");
-  }
-  if (p.com_iterations < 1 || p.com_iterations > 10) {
-    return valueError("engine.com_iterations", p.com_iterations, "must be in 1..10");
-  }
-  if (!std::isfinite(p.torso_pitch) || std::abs(p.torso_pitch) > 0.5) {
-    return valueError("engine.torso_pitch", p.torso_pitch,
-                      "must be finite and in [-0.5, 0.5] (rad)");
-  }
-  if (!std::isfinite(p.modified_step_threshold) || p.modified_step_threshold < 0) {
-    return valueError("engine.modified_step_threshold", p.modified_step_threshold,
-                      "must be finite and >= 0 (m)");
-  }
-  if (!std::isfinite(p.fall.max_tilt) || p.fall.max_tilt <= 0 ||
-      p.fall.max_tilt > 0.5 * std::numbers::pi) {
-    return valueError("fall.max_tilt", p.fall.max_tilt, "must be in (0, pi/2] (rad)");
-  }
-  if (!std::isfinite(p.fall.max_com_distance) || p.fall.max_com_distance <= 0) {
-    return valueError("fall.max_com_distance", p.fall.max_com_distance,
-                      "must be finite and > 0 (m)");
-  }
-  if (p.horizon_margin < 1 || p.horizon_margin > 1000) {
-    return valueError("engine.horizon_margin", p.horizon_margin, "must be in 1..1000 (frames)");
   }
   return std::nullopt;
 }

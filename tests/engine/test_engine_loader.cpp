@@ -2,6 +2,11 @@
 // types and out-of-range values by name.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
 #include "rstep/config/engine_loader.hpp"
 
 namespace rstep {
@@ -170,6 +175,124 @@ TEST(EngineLoader, RefusesByName) {
   auto missing = config::loadEngineParameters("/nonexistent/engine.yaml");
   ASSERT_FALSE(missing);
   EXPECT_EQ(missing.error().parameter, "file");
+}
+
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(EngineLoader, DefaultFileIsWhatRstepConfigDefaultsWrites) {
+  EXPECT_EQ(fileText(RSTEP_SOURCE_DIR "/data/engine/default.yaml"),
+            config::engineParametersYaml(EngineParameters{}))
+      << "regenerate it: rstep config --defaults > data/engine/default.yaml";
+}
+
+TEST(EngineLoader, EveryShippedFileGivesTheSameParametersWrittenAndReadBack) {
+  for (const char* name : {"default", "mujoco", "mujoco_real_nao", "lipm_noise"}) {
+    auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR "/data/engine/") +
+                                               name + ".yaml");
+    ASSERT_TRUE(loaded) << loaded.error().message();
+    const std::string written = config::engineParametersYaml(*loaded);
+    auto again = config::parseEngineParameters(written, name);
+    ASSERT_TRUE(again) << again.error().message();
+    EXPECT_EQ(config::engineParametersYaml(*again), written) << name;
+  }
+}
+
+TEST(EngineLoader, NonDefaultValuesOfEveryKindSurviveWritingAndReading) {
+  EngineParameters p;
+  p.preview.ql(1, 1) = 250.0;
+  p.preview.qe = 0.4;
+  p.preview.discretization = LipmDiscretization::kEuler;
+  p.modifier.mmax = {0.2, 0.1};
+  p.modifier.enabled = false;
+  p.walking.step_duration = 0.3;
+  p.swing.height_fractions = {0.1, 0.2, 1.0, 0.3, 0.2};
+  p.sensors.tilt_source = TiltSource::kSupportSole;
+  p.sensors.com_filter_time = 1.0 / 3.0;  // needs every digit
+  p.feedback = FeedbackStructure::kVelocity;
+  p.com_iterations = 3;
+  auto read = config::parseEngineParameters(config::engineParametersYaml(p));
+  ASSERT_TRUE(read) << read.error().message();
+  EXPECT_EQ(read->preview.ql, p.preview.ql);
+  EXPECT_EQ(read->preview.qe, 0.4);
+  EXPECT_EQ(read->preview.discretization, LipmDiscretization::kEuler);
+  EXPECT_EQ(read->modifier.mmax, p.modifier.mmax);
+  EXPECT_FALSE(read->modifier.enabled);
+  EXPECT_EQ(read->walking.step_duration, 0.3);
+  EXPECT_EQ(read->swing.height_fractions, p.swing.height_fractions);
+  EXPECT_EQ(read->sensors.tilt_source, TiltSource::kSupportSole);
+  EXPECT_EQ(read->sensors.com_filter_time, 1.0 / 3.0);
+  EXPECT_EQ(read->feedback, FeedbackStructure::kVelocity);
+  EXPECT_EQ(read->com_iterations, 3);
+}
+
+// Every declared key as the file spells it, with a value its range refuses.
+struct RefusedValues {
+  struct Case {
+    std::string section, key, value;
+  };
+  template <class F>
+  void section(std::string_view key, std::string_view, F&& visit_fields) {
+    current = std::string(key);
+    visit_fields();
+  }
+  static std::string outside(const Range& r, bool integer) {
+    if (std::isfinite(r.hi)) return std::to_string(static_cast<long long>(std::floor(r.hi)) + 1);
+    if (std::isfinite(r.lo)) return std::to_string(static_cast<long long>(std::ceil(r.lo)) - 1);
+    return integer ? "0.5" : "nan";
+  }
+  void number(const Field& f, double&) { add(f.key, outside(f.range, false)); }
+  void integer(const Field& f, int&) { add(f.key, outside(f.range, true)); }
+  void numbers(const Field& f, Numbers v) {
+    std::string list = "[";
+    for (int i = 0; i < v.size; ++i) list += i + 1 < v.size ? "0.5, " : outside(f.range, false);
+    add(std::string(f.key) + "[" + std::to_string(v.size - 1) + "]", list + "]", f.key);
+  }
+  void flag(std::string_view key, std::string_view, bool&) { add(key, "maybe"); }
+  template <class E, std::size_t N>
+  void choice(std::string_view key, std::string_view, E&, const std::array<std::string_view, N>&) {
+    add(key, "none_of_them");
+  }
+  void add(std::string_view name, const std::string& value, std::string_view key = {}) {
+    cases.push_back(
+        {current, std::string(name), value + "|" + std::string(key.empty() ? name : key)});
+  }
+  std::string current;
+  std::vector<Case> cases;
+};
+
+TEST(EngineLoader, EveryDeclaredKeyIsRefusedUnderItsOwnName) {
+  EngineParameters p;
+  RefusedValues refused;
+  visit(p, refused);
+  EXPECT_GE(refused.cases.size(), 84u);  // every key of data/engine/default.yaml
+  for (const auto& c : refused.cases) {
+    const std::size_t bar = c.value.find('|');
+    const std::string yaml =
+        c.section + ":\n  " + c.value.substr(bar + 1) + ": " + c.value.substr(0, bar) + "\n";
+    auto result = config::parseEngineParameters(yaml, "test.yaml");
+    ASSERT_FALSE(result) << yaml;
+    // A list's entry by its index; a matrix's diagonal (preview.ql, ro) by the whole matrix.
+    const std::string& named = result.error().parameter;
+    EXPECT_TRUE(named == c.section + "." + c.key ||
+                named == c.section + "." + c.value.substr(bar + 1))
+        << yaml << result.error().message();
+  }
+}
+
+TEST(EngineLoader, AValidationErrorNamesTheLineOfItsKey) {
+  EXPECT_EQ(messageOf("preview:\n  g: 9.8\n  zc: 0\n"),
+            "preview.zc = 0 (test.yaml line 3): must be finite and > 0 (m)");
+}
+
+TEST(EngineLoader, TheParameterDocsHoldTheGeneratedTables) {
+  const std::string docs = fileText(RSTEP_SOURCE_DIR "/docs/parameters.md");
+  EXPECT_NE(docs.find(config::engineParametersMarkdown()), std::string::npos)
+      << "regenerate the tables of docs/parameters.md: rstep config --markdown";
 }
 
 }  // namespace

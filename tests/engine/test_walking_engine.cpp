@@ -430,19 +430,20 @@ TEST(WalkingEngine, RefusesBadParametersByName) {
   EXPECT_EQ(message(p).rfind("engine.com_iterations = 0", 0), 0u) << message(p);
   p = EngineParameters{};
   p.anti_windup = static_cast<AntiWindup>(7);
-  EXPECT_EQ(message(p), "engine.anti_windup = 7: must be none, held_error or freeze");
+  EXPECT_EQ(message(p), "engine.anti_windup = 7: must be one of none, held_error, freeze");
   p = EngineParameters{};
   p.step_adjustment = static_cast<StepAdjustment>(5);
-  EXPECT_EQ(message(p), "engine.step_adjustment = 5: must be algorithm1 or capture_point");
+  EXPECT_EQ(message(p), "engine.step_adjustment = 5: must be one of algorithm1, capture_point");
   p = EngineParameters{};
   p.feedback = static_cast<FeedbackStructure>(4);
-  EXPECT_EQ(message(p), "engine.feedback = 4: must be paper, authors or velocity");
+  EXPECT_EQ(message(p), "engine.feedback = 4: must be one of paper, authors, velocity");
   p = EngineParameters{};
   p.authors_zmp_ratio = 1.5;
-  EXPECT_EQ(message(p), "engine.authors_zmp_ratio = 1.5: must be in [0, 1]");
+  EXPECT_EQ(message(p), "engine.authors_zmp_ratio = 1.5: must be finite and in [0, 1]");
   p = EngineParameters{};
   p.fall.max_tilt = 2.0;
-  EXPECT_EQ(message(p), "fall.max_tilt = 2: must be in (0, pi/2] (rad)");
+  EXPECT_EQ(message(p),
+            "fall.max_tilt = 2: must be finite and in (0, 1.570796327] (rad; upper bound pi/2)");
   p = EngineParameters{};
   p.fall.max_com_distance = 0.0;
   EXPECT_EQ(message(p), "fall.max_com_distance = 0: must be finite and > 0 (m)");

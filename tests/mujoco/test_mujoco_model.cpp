@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "mujoco_test_support.hpp"
+#include "rstep/config/parameter_text.hpp"
 #include "rstep/mujoco/model.hpp"
 
 namespace rstep::test {
@@ -192,7 +195,7 @@ TEST(MujocoModel, BadOptionsAreRefusedWithTheirNameValueAndRange) {
   o.servo_damping_ratio = 3;
   e = mujoco::validate(o);
   ASSERT_TRUE(e);
-  EXPECT_EQ(e->message(), "mujoco.servo_damping_ratio = 3: must be in [0.3, 2] (1)");
+  EXPECT_EQ(e->message(), "mujoco.servo_damping_ratio = 3: must be finite and in [0.3, 2]");
 
   o = ModelOptions{};
   o.contact_time_constant = 0.001;  // below 2 timesteps
@@ -223,6 +226,16 @@ TEST(MujocoModel, BrokenMjcfGivesMujocosMessage) {
   ASSERT_FALSE(m);
   EXPECT_EQ(m.error().parameter, "mujoco.model");
   EXPECT_NE(m.error().allowed.find("nonsense"), std::string::npos) << m.error().message();
+}
+
+TEST(MujocoModel, TheDocsTableOfTheOptionsIsTheirDeclaration) {
+  std::ifstream in(RSTEP_SOURCE_DIR "/docs/simulation.md");
+  std::ostringstream docs;
+  docs << in.rdbuf();
+  EXPECT_NE(docs.str().find(
+                config::declaredTable(ModelOptions{}, "mujoco", mujoco::kModelOptionsMeaning)),
+            std::string::npos)
+      << "regenerate the table in docs/simulation.md: rstep config --markdown";
 }
 
 }  // namespace

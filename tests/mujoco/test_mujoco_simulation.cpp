@@ -253,7 +253,7 @@ TEST(MujocoSimulation, BadOptionsAreRefusedWithTheirNameValueAndRange) {
   EXPECT_EQ(refused(o).parameter, "mujoco.pushes[0].force");
   o = SimulationOptions{};
   o.fsr_noise = -1;
-  EXPECT_EQ(refused(o).message(), "mujoco.fsr_noise = -1: must be in [0, 5] (N)");
+  EXPECT_EQ(refused(o).message(), "mujoco.fsr_noise = -1: must be finite and in [0, 5] (N)");
   NaoSimulation sim = standingSimulation();
   const auto e = sim.addPush(Push{1.0, Eigen::Vector3d(1, 0, 0), 0});
   ASSERT_TRUE(e);

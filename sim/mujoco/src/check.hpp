@@ -6,18 +6,17 @@
 #include <string>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 
 namespace rstep::mujoco::detail {
 
-/// nullopt if value is finite and in [lo, hi] (or (lo, hi] if lo_open), else an Error naming
-/// "mujoco.<name>", the value and the range with its unit.
+/// nullopt if value is finite and in [lo, hi] (or (lo, hi] if lo_open), else the core's refusal
+/// (rstep::checkNumber) naming "mujoco.<name>", the value and the range with its unit.
 inline std::optional<Error> checkRange(const std::string& name, double value, double lo, double hi,
                                        bool lo_open, const char* unit) {
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (ok) return std::nullopt;
-  return Error{"mujoco." + name, formatValue(value),
-               std::string("must be in ") + (lo_open ? "(" : "[") + formatValue(lo) + ", " +
-                   formatValue(hi) + "] (" + unit + ")"};
+  const std::string_view u(unit);
+  return checkNumber("mujoco." + name, value, Range{lo, hi, lo_open, false, {}},
+                     u == "1" ? std::string_view() : u);
 }
 
 }  // namespace rstep::mujoco::detail

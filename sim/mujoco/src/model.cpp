@@ -365,45 +365,7 @@ Vector3d linkBoxSize(std::string_view link) {
 }
 
 std::optional<Error> validate(const ModelOptions& o) {
-  if (auto e = checkRange("timestep", o.timestep, 0.0002, 0.01, false, "s")) return e;
-  if (auto e = checkRange("kp", o.kp, 0, 1000, true, "N m/rad")) return e;
-  if (auto e = checkRange("damping", o.damping, 0, 100, false, "N m s/rad")) return e;
-  if (auto e = checkRange("armature", o.armature, 0, 1, false, "kg m^2")) return e;
-  if (auto e = checkRange("torque_scale", o.torque_scale, 0.1, 10, false, "1")) return e;
-  if (auto e = checkRange("frictionloss", o.frictionloss, 0, 10, false, "N m")) return e;
-  if (auto e = checkRange("foot_friction", o.foot_friction, 0.05, 5, false, "1")) return e;
-  if (auto e = checkRange("arm_head_max_torque", o.arm_head_max_torque, 0, 100, true, "N m")) {
-    return e;
-  }
-  if (auto e = checkRange("servo_time_constant", o.servo_time_constant, 0.005, 0.1, false, "s")) {
-    return e;
-  }
-  if (auto e = checkRange("servo_damping_ratio", o.servo_damping_ratio, 0.3, 2, false, "1")) {
-    return e;
-  }
-  if (auto e = checkRange("stiffness", o.stiffness, 0, 1, true, "1")) return e;
-  if (auto e = checkRange("velocity_servo_gain", o.velocity_servo_gain, 0, 200, true, "1/s")) {
-    return e;
-  }
-  if (auto e = checkRange("velocity_servo_damping", o.velocity_servo_damping, 0, 1000, true,
-                          "N m s/rad")) {
-    return e;
-  }
-  if (auto e =
-          checkRange("velocity_servo_pitch_cap", o.velocity_servo_pitch_cap, 0, 100, true, "N m")) {
-    return e;
-  }
-  if (auto e =
-          checkRange("velocity_servo_roll_cap", o.velocity_servo_roll_cap, 0, 100, true, "N m")) {
-    return e;
-  }
-  if (auto e = checkRange("contact_time_constant", o.contact_time_constant, 2 * o.timestep, 1,
-                          false, "s")) {
-    return e;
-  }
-  if (auto e = checkRange("contact_damping_ratio", o.contact_damping_ratio, 0.1, 5, false, "1")) {
-    return e;
-  }
+  if (auto e = checkDeclared(o, "mujoco")) return e;
   if (o.beam) {
     const BeamOptions& b = *o.beam;
     if (!b.center_world.allFinite() || b.center_world.cwiseAbs().maxCoeff() > 10) {

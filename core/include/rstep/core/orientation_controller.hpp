@@ -31,6 +31,7 @@
 #include <optional>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 
 namespace rstep {
 
@@ -38,6 +39,14 @@ struct OrientationParameters {
   double gamma1 = 0.7;  ///< decay per frame of the landed foot's angle, 0 < gamma1 < 1
   double gamma2 = 0.1;  ///< CoM lowering per radian of tilt [m/rad], >= 0
 };
+
+/// The declaration of every field (parameter_declaration.hpp).
+template <class V>
+void visit(OrientationParameters& p, V& v) {
+  v.number({"gamma1", "", Range::open(0, 1), "decay per frame of the landed foot's angle"},
+           p.gamma1);
+  v.number({"gamma2", "m/rad", Range::nonNegative(), "CoM lowering per radian of tilt"}, p.gamma2);
+}
 
 /// Names the parameter ("orientation.gamma1", "orientation.gamma2") and its range.
 std::optional<Error> validate(const OrientationParameters& parameters);

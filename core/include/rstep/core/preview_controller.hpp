@@ -26,6 +26,7 @@ enum class AntiWindup : std::uint8_t {
   kHeldError,  ///< v integrates the held ZMP's error (what the feet realise)
   kFreeze,     ///< v does not change in a frame in which the ZMP of that axis is held
 };
+inline constexpr std::array<std::string_view, 3> kAntiWindupNames{"none", "held_error", "freeze"};
 
 /// Signals of one frame of the 2D controller.
 struct ControllerFrame {

@@ -8,6 +8,7 @@
 
 #include "rstep/core/expected.hpp"
 #include "rstep/core/lipm.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 
 namespace rstep {
 
@@ -30,6 +31,40 @@ struct PreviewParameters {
   /// example) or the exact one (the walking engine's default: no model error on a real LIPM).
   LipmDiscretization discretization = LipmDiscretization::kEuler;
 };
+
+inline constexpr std::array<std::string_view, 2> kDiscretizationNames{"euler", "exact"};
+
+/// The declaration of every field (parameter_declaration.hpp), in the file's order.
+template <class V>
+void visit(PreviewParameters& p, V& v) {
+  v.number({"g", "m/s^2", Range::positive(), "gravity"}, p.g);
+  v.number({"zc", "m", Range::positive(), "height of the LIPM's CoM over the ground"}, p.zc);
+  v.number({"dt", "s", Range::positive(), "control period (100 Hz)"}, p.dt);
+  v.integer({"preview", "frames", Range::closed(2, 10000),
+             "preview length N: the future reference ZMP samples eq. (5) uses"},
+            p.preview);
+  v.number({"qe", "",
+            Range::positive("qe = 0 leaves the integrated ZMP error unpenalised and the "
+                            "controller has no stabilising solution"),
+            "weight Qe of the integrated ZMP error"},
+           p.qe);
+  v.number({"qx", "", Range::nonNegative(), "weight Qx of the state increment (C^T Qx C)"}, p.qx);
+  v.number({"r", "", Range::positive(), "weight R of the input (ZMP rate increment)"}, p.r);
+  v.numbers({"ql", "", Range::nonNegative(),
+             "diagonal of the observer's state weight Ql (c, c', p); L = dlqr(A0^T, Cm^T, Ql, "
+             "RO)^T"},
+            diagonalOf(p.ql));
+  v.numbers(
+      {"ro", "", Range::positive(), "diagonal of the observer's measurement weight RO (CoM, ZMP)"},
+      diagonalOf(p.ro));
+  v.number({"rv", "", Range::positive(),
+            "observer weight of the gyro's CoM velocity, the third output of engine.feedback: "
+            "velocity (rstep)"},
+           p.rv);
+  v.choice("discretization",
+           "the LIPM's discretisation: the paper's Euler step (4) or the exact step (rstep)",
+           p.discretization, kDiscretizationNames);
+}
 
 /// Refuses non-finite, out-of-range or non-(semi)definite parameters: the first problem found,
 /// or nothing when every parameter is allowed.

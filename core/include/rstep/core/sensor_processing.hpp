@@ -50,6 +50,7 @@
 #include "rstep/core/axis_controller.hpp"
 #include "rstep/core/expected.hpp"
 #include "rstep/core/nao_kinematics.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 #include "rstep/core/robot_description.hpp"
 #include "rstep/core/swing_leg.hpp"
 
@@ -102,6 +103,50 @@ struct SensorParameters {
   double max_fsr_force = 50.0;              ///< one FSR [N], > 0
   double min_foot_load = 1.0;  ///< a foot below this total [N] reads as "all zero", >= 0
 };
+
+inline constexpr std::array<std::string_view, 2> kComPivotNames{"support_foot", "under_com"};
+inline constexpr std::array<std::string_view, 2> kTiltSourceNames{"torso", "support_sole"};
+
+/// The declaration of every field (parameter_declaration.hpp).
+template <class V>
+void visit(SensorParameters& p, V& v) {
+  v.integer({"delay_frames", "frames", Range::closed(0, SensorParameters::kMaxDelay),
+             "sensor delay d: the measurements describe frame k-d"},
+            p.delay_frames);
+  v.choice("pivot", "the point the target CoM is rotated about by the body angles (Fig. 1)",
+           p.pivot, kComPivotNames);
+  v.choice("tilt_source",
+           "the tilt of the measured CoM: the IMU's (the paper) or the support sole's (rstep)",
+           p.tilt_source, kTiltSourceNames);
+  v.number({"com_filter_time", "s", Range::closed(0, 10),
+            "low-pass time constant of the CoM residual; 0: off (rstep)"},
+           p.com_filter_time);
+  v.number({"zmp_filter_time", "s", Range::closed(0, 10),
+            "low-pass time constant of the ZMP residual; 0: off (rstep)"},
+           p.zmp_filter_time);
+  v.number({"velocity_filter_time", "s", Range::closed(0, 10),
+            "low-pass time constant of the gyro CoM velocity residual; 0: off (rstep)"},
+           p.velocity_filter_time);
+  v.number({"control_period", "s", Range::positive(), "timestamp fallback step; equals preview.dt"},
+           p.control_period);
+  v.number({"max_joint_angle", "rad", Range::positive(),
+            "a joint angle beyond this is invalid (its last value is used)"},
+           p.max_joint_angle);
+  v.number({"max_body_angle", "rad", Range::leftOpen(0, 3.141592653589793, "upper bound pi"),
+            "a body angle beyond this is invalid (lying down)"},
+           p.max_body_angle);
+  v.integer({"max_hold_frames", "frames", Range::nonNegative(),
+             "invalid body angles are held this long, then no CoM is measured"},
+            p.max_hold_frames);
+  v.number({"max_angular_velocity", "rad/s", Range::positive(), "gyroscope range"},
+           p.max_angular_velocity);
+  v.number({"max_acceleration", "m/s^2", Range::positive(), "accelerometer range"},
+           p.max_acceleration);
+  v.number({"max_fsr_force", "N", Range::positive(), "range of one FSR"}, p.max_fsr_force);
+  v.number({"min_foot_load", "N", Range::nonNegative(),
+            "a loaded foot reading less than this in all is left out of the ZMP"},
+           p.min_foot_load);
+}
 
 /// Names the parameter ("sensors.delay_frames", ...) and its range.
 std::optional<Error> validate(const SensorParameters& parameters);

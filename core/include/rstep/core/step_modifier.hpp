@@ -10,6 +10,7 @@
 
 #include "rstep/core/expected.hpp"
 #include "rstep/core/frame_status.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 #include "rstep/core/preview_gains.hpp"
 
 namespace rstep {
@@ -30,6 +31,28 @@ struct StepModifierParameters {
   /// moves steps (the paper). An rstep addition against steady observer errors (docs/engine.md).
   double dead_band = 0.0;
 };
+
+/// The declaration of every field (parameter_declaration.hpp). The window's bounds depend on
+/// the preview length N: validate() checks them with it.
+template <class V>
+void visit(StepModifierParameters& p, V& v) {
+  v.flag("enabled", "reactive stepping (Algorithm 1) on; off: no step is ever modified", p.enabled);
+  v.integer({"kmax", "steps", Range::closed(1, StepModifierParameters::kMaxSteps),
+             "how many future steps may absorb an error"},
+            p.kmax);
+  v.numbers({"mmax", "m", Range::nonNegative(),
+             "bound of the total modification |s_k| of one step (x, y)"},
+            numbersOf(p.mmax));
+  v.integer({"min_lead", "frames", Range::closed(2, 10001, "2..N+1"),
+             "a step absorbs only if it begins at least this many frames ahead (t0 >= min_lead)"},
+            p.min_lead);
+  v.integer({"max_lead", "frames", Range::closed(0, 10001, "0 (= N - 1), or min_lead..N+1"),
+             "a step further ahead than this does not absorb (0: N - 1)"},
+            p.max_lead);
+  v.number({"dead_band", "m", Range::closed(0, 1),
+            "amounts |Ge(t0) e| at or below this are not applied (0: the paper; rstep)"},
+           p.dead_band);
+}
 
 /// A future step as the step modifier sees it.
 struct PlannedStep {

@@ -46,6 +46,7 @@
 #include <optional>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 
 namespace rstep {
 
@@ -78,6 +79,24 @@ struct SwingParameters {
   /// r: share of the swing at each end over which the speed ramps up (down), in (0, 0.5].
   double ramp_fraction = 0.2;
 };
+
+/// The declaration of every field (parameter_declaration.hpp); validate() adds that the forward
+/// fractions do not decrease and that one height fraction is > 0.
+template <class V>
+void visit(SwingParameters& p, V& v) {
+  v.numbers({"forward_fractions", "", Range::closed(0, 1, "in [0, 1], non-decreasing"),
+             "forward fractions of the spline's points P1..P5"},
+            numbersOf(p.forward_fractions));
+  v.numbers({"height_fractions", "", Range::nonNegative(">= 0, one > 0"),
+             "height fractions of P1..P5 (of the step height)"},
+            numbersOf(p.height_fractions));
+  v.flag("apex_is_step_height",
+         "the swing's apex is the step height (false: the authors' h_peak x step height)",
+         p.apex_is_step_height);
+  v.number({"ramp_fraction", "", Range::leftOpen(0, 0.5),
+            "share of the swing at each end over which the speed ramps"},
+           p.ramp_fraction);
+}
 
 /// Refuses a shape that could go backwards or below the ground; names the parameter
 /// ("swing.forward_fractions[i]", "swing.height_fractions[i]", "swing.ramp_fraction").

@@ -169,6 +169,85 @@ struct EngineParameters {
   double modified_step_threshold = 0.001;
 };
 
+inline constexpr std::array<std::string_view, 2> kStepAdjustmentNames{"algorithm1",
+                                                                      "capture_point"};
+inline constexpr std::array<std::string_view, 3> kFeedbackNames{"paper", "authors", "velocity"};
+
+/// The declaration of every field (parameter_declaration.hpp).
+template <class V>
+void visit(ArmParameters& p, V& v) {
+  const Range angle = Range::closed(-2.1, 2.1);
+  v.number({"shoulder_pitch", "rad", angle, "rest ShoulderPitch"}, p.shoulder_pitch);
+  v.number({"shoulder_roll", "rad", angle, "rest LShoulderRoll (right: negated)"}, p.shoulder_roll);
+  v.number({"elbow_yaw", "rad", angle, "rest LElbowYaw (right: negated)"}, p.elbow_yaw);
+  v.number({"elbow_roll", "rad", angle, "rest LElbowRoll (right: negated)"}, p.elbow_roll);
+  v.number({"wrist_yaw", "rad", angle, "rest LWristYaw (right: negated)"}, p.wrist_yaw);
+  v.number({"swing_gain", "rad/m", Range::closed(-50, 50),
+            "ShoulderPitch = rest - gain x (opposite foot forward); 0: arms still"},
+           p.swing_gain);
+}
+
+template <class V>
+void visit(FallParameters& p, V& v) {
+  v.flag("enabled", "the fall guard: stop and hold the last command until reset()", p.enabled);
+  v.number({"max_tilt", "rad", Range::leftOpen(0, 1.5707963267948966, "upper bound pi/2"),
+            "measured body tilt (norm of roll, pitch) beyond which the robot has fallen"},
+           p.max_tilt);
+  v.number({"max_com_distance", "m", Range::positive(),
+            "observed CoM outside the support polygon beyond which the robot has fallen"},
+           p.max_com_distance);
+}
+
+/// Every part in the order of the parameter file; the engine's own fields under "engine".
+template <class V>
+void visit(EngineParameters& p, V& v) {
+  v.section("preview", "the preview controller and observer (eq. 5, 8)",
+            [&] { visit(p.preview, v); });
+  v.section("step_modifier", "Algorithm 1", [&] { visit(p.modifier, v); });
+  v.section("walking", "the pattern and ZMP generators", [&] { visit(p.walking, v); });
+  v.section("swing", "the swing foot's path", [&] { visit(p.swing, v); });
+  v.section("orientation", "the orientation controller (section V-C)",
+            [&] { visit(p.orientation, v); });
+  v.section("sensors", "sensor processing: delay, filters, ranges", [&] { visit(p.sensors, v); });
+  v.section("arms", "the arms' rest pose and swing", [&] { visit(p.arms, v); });
+  v.section("fall", "the fall guard (rstep)", [&] { visit(p.fall, v); });
+  v.section("engine", "the engine's own switches", [&] {
+    v.flag("observer_feedback", "feed the observer with the measurements; false: open loop",
+           p.observer_feedback);
+    v.flag("orientation_control", "apply the orientation controller (section V-C)",
+           p.orientation_control);
+    v.flag("ik_veto", "veto modifications whose landing the inverse kinematics cannot reach",
+           p.ik_veto);
+    v.flag("saturate_observed_zmp",
+           "hold the observer's ZMP inside the next frame's support polygon (rstep)",
+           p.saturate_observed_zmp);
+    v.choice("anti_windup", "the integral of the ZMP error while the ZMP is held (rstep)",
+             p.anti_windup, kAntiWindupNames);
+    v.choice("step_adjustment",
+             "how reactive stepping moves steps: Algorithm 1 or the capture-point baseline",
+             p.step_adjustment, kStepAdjustmentNames);
+    v.choice("feedback",
+             "which measurement corrects the observer and which moves steps: eq. (8), the "
+             "authors' robot code, or eq. (8) with the gyro's CoM velocity (rstep)",
+             p.feedback, kFeedbackNames);
+    v.number({"authors_zmp_ratio", "", Range::closed(0, 1),
+              "feedback: authors: the share of the ZMP error fed to the observer"},
+             p.authors_zmp_ratio);
+    v.integer({"com_iterations", "passes", Range::closed(1, 10),
+               "forward/inverse kinematics passes per frame for the CoM conversion"},
+              p.com_iterations);
+    v.number({"torso_pitch", "rad", Range::closed(-0.5, 0.5),
+              "torso pitch in the world frame (positive: leaning forward)"},
+             p.torso_pitch);
+    v.integer({"horizon_margin", "frames", Range::closed(1, 1000),
+               "the plan reaches this far beyond the preview"},
+              p.horizon_margin);
+    v.number({"modified_step_threshold", "m", Range::nonNegative(),
+              "a step counts as modified once moved this much (counting only)"},
+             p.modified_step_threshold);
+  });
+}
+
 /// The first refused parameter of any part, named "<part>.<field> = value: allowed range".
 /// Also checks consistency: preview.dt == walking.frame_period == sensors.control_period.
 std::optional<Error> validate(const EngineParameters& parameters);

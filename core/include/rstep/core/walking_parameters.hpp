@@ -7,10 +7,12 @@
 // "rstep" in docs/walking.md). One deliberate deviation: the double-support ratio (see below).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 
 #include "rstep/core/expected.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 #include "rstep/core/robot_description.hpp"
 
 namespace rstep {
@@ -88,6 +90,92 @@ struct WalkingParameters {
   [[nodiscard]] int startFrames() const noexcept;  ///< round(start_duration / dt)
   [[nodiscard]] int stopFrames() const noexcept;   ///< round(stop_duration / dt)
 };
+
+/// The declaration of every field read from a file (parameter_declaration.hpp); the foot
+/// outline comes from the robot description. Some bounds follow other fields.
+template <class V>
+void visit(WalkingParameters& p, V& v) {
+  const double dt = p.frame_period;
+  const FootOutline& f = p.foot;
+  const double margin = p.zmp_margin;
+  v.number({"frame_period", "s", Range::closed(1e-4, 0.1), "control period; equals preview.dt"},
+           p.frame_period);
+  v.number({"step_duration", "s", Range::closed(0.05, 2.0),
+            "one step, touch-down to touch-down, at least 3 frames (two steps: one cycle)"},
+           p.step_duration);
+  v.number({"double_support_ratio", "",
+            Range::open(0, 1, ">= 1 frame of double and 2 of single support"),
+            "share of a step in double support (rstep: 0.2; the authors' 0.05 is one frame)"},
+           p.double_support_ratio);
+  v.number({"start_duration", "s", Range::closed(dt, 5, "[frame_period, 5]"),
+            "the ZMP from between the feet to the first support foot"},
+           p.start_duration);
+  v.number({"stop_duration", "s", Range::closed(dt, 5, "[frame_period, 5]"),
+            "the ZMP from the last support foot back between the feet"},
+           p.stop_duration);
+  v.number({"lateral_distance", "m", Range::closed(1e-3, 0.5),
+            "nominal lateral distance of each ankle from the centre"},
+           p.lateral_distance);
+  v.number(
+      {"min_lateral_distance", "m",
+       Range::closed(2 * f.inner, 2 * p.lateral_distance, "[2 foot.inner, 2 lateral_distance]"),
+       "smallest lateral distance of the ankles in the support foot's frame"},
+      p.min_lateral_distance);
+  v.number({"reach_x_min", "m", Range::closed(-1, -1e-3),
+            "reachable box of the landing ankle, support-foot frame: backward x"},
+           p.reach_x_min);
+  v.number({"reach_x_max", "m", Range::closed(1e-3, 1), "reachable box: forward x"}, p.reach_x_max);
+  v.number(
+      {"reach_y_max", "m", Range::closed(2 * p.lateral_distance + 1e-3, 1, "> 2 lateral_distance"),
+       "reachable box: outward lateral distance"},
+      p.reach_y_max);
+  v.number({"reach_yaw_max", "rad", Range::closed(0, 1.5),
+            "largest outward yaw of the landing foot relative to the support foot"},
+           p.reach_yaw_max);
+  v.number({"step_height", "m", Range::closed(1e-3, 0.2), "swing foot height"}, p.step_height);
+  v.number({"max_speed_forward", "m/s", Range::closed(0, 2), "largest forward speed"},
+           p.max_speed_forward);
+  v.number({"max_speed_backward", "m/s", Range::closed(0, 2), "largest backward speed"},
+           p.max_speed_backward);
+  v.number({"max_speed_sideways", "m/s", Range::closed(0, 2), "largest sideways speed"},
+           p.max_speed_sideways);
+  v.number({"max_speed_turn", "rad/s", Range::closed(0, 6.283185307179586, "upper bound 2 pi"),
+            "largest turning speed"},
+           p.max_speed_turn);
+  v.number({"max_accel_forward", "m/s^2", Range::positive(), "rate limit of the requested vx"},
+           p.max_accel_forward);
+  v.number({"max_accel_sideways", "m/s^2", Range::positive(), "rate limit of vy"},
+           p.max_accel_sideways);
+  v.number({"max_accel_turn", "rad/s^2", Range::positive(), "rate limit of vtheta"},
+           p.max_accel_turn);
+  v.number({"request_time_constant", "s", Range::closed(0, 10),
+            "first-order filter on the request; 0: none"},
+           p.request_time_constant);
+  const double half_min = std::min(std::min(f.front, f.back), std::min(f.inner, f.outer));
+  v.number({"zmp_margin", "m", Range::closed(0, 0.9 * half_min, "below the smallest sole distance"),
+            "the reference ZMP keeps this distance from the sole's edges"},
+           p.zmp_margin);
+  v.number({"zmp_x_offset", "m",
+            Range::closed(-(f.back - margin), f.front - margin, "inside the sole minus zmp_margin"),
+            "centre of the ZMP's x travel in single support, foot frame"},
+           p.zmp_x_offset);
+  v.number({"zmp_x_travel_max", "m", Range::closed(0, 1),
+            "longest x travel of the ZMP in one single support (vx_ss = min(vx, travel / t_ss))"},
+           p.zmp_x_travel_max);
+  v.number({"zmp_y_transfer", "m",
+            Range::closed(-(f.outer - margin), f.inner - margin,
+                          "inward; inside the sole minus zmp_margin"),
+            "inward offset of the ZMP from the ankle at the start and end of single support"},
+           p.zmp_y_transfer);
+  v.number({"zmp_y_peak", "m",
+            Range::closed(-(f.outer - margin), f.inner - margin,
+                          "inward; inside the sole minus zmp_margin"),
+            "inward offset of the Bezier's inner control points"},
+           p.zmp_y_peak);
+  v.number({"veto_margin", "m", Range::closed(0, 0.1),
+            "a step is vetoed on an axis that cannot move by this much"},
+           p.veto_margin);
+}
 
 /// The first refused parameter, named "walking.<field>" with its value and the allowed range,
 /// e.g. "walking.step_duration = -1: must be finite and in [0.05, 2] (s)".

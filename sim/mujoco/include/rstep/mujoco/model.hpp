@@ -31,6 +31,7 @@
 
 #include "rstep/core/expected.hpp"
 #include "rstep/core/nao_kinematics.hpp"
+#include "rstep/core/parameter_declaration.hpp"
 #include "rstep/core/robot_description.hpp"
 
 struct mjModel_;
@@ -98,6 +99,65 @@ struct ModelOptions {
   std::optional<BeamOptions> beam;
   std::optional<PendulumOptions> pendulum;
 };
+
+inline constexpr std::array<std::string_view, 3> kServoModelNames{"position", "second_order",
+                                                                  "velocity"};
+
+/// What the options are, as the docs' table heads them.
+inline constexpr std::string_view kModelOptionsMeaning =
+    "options of the generated model (ModelOptions)";
+
+/// The declaration of every option but the beam and the pendulum (parameter_declaration.hpp).
+template <class V>
+void visit(ModelOptions& o, V& v) {
+  v.number(
+      {"timestep", "s", Range::closed(0.0002, 0.01), "physics step; divides the control period"},
+      o.timestep);
+  v.choice("servo", "how a motor follows its target (see the robot profiles)", o.servo,
+           kServoModelNames);
+  v.number({"kp", "N m/rad", Range::leftOpen(0, 1000), "position: servo stiffness (every motor)"},
+           o.kp);
+  v.number({"damping", "N m s/rad", Range::closed(0, 100), "joint damping (every robot joint)"},
+           o.damping);
+  v.number({"armature", "kg m^2", Range::closed(0, 1), "reflected rotor inertia (every joint)"},
+           o.armature);
+  v.number({"frictionloss", "N m", Range::closed(0, 10), "joint dry friction"}, o.frictionloss);
+  v.number({"foot_friction", "", Range::closed(0.05, 5),
+            "sliding friction of soles, floor and beam (MuJoCo takes the larger of two)"},
+           o.foot_friction);
+  v.number({"torque_scale", "", Range::closed(0.1, 10),
+            "position: leg motors' torque limit / the description's max_torque"},
+           o.torque_scale);
+  v.number({"arm_head_max_torque", "N m", Range::leftOpen(0, 100),
+            "torque limit of the arm and head motors"},
+           o.arm_head_max_torque);
+  v.number({"servo_time_constant", "s", Range::closed(0.005, 0.1),
+            "second_order: T of the fitted step response"},
+           o.servo_time_constant);
+  v.number({"servo_damping_ratio", "", Range::closed(0.3, 2), "second_order: its damping ratio"},
+           o.servo_damping_ratio);
+  v.number({"stiffness", "", Range::leftOpen(0, 1),
+            "second_order: torque limit / the description's stall_torque"},
+           o.stiffness);
+  v.number({"velocity_servo_gain", "1/s", Range::leftOpen(0, 200),
+            "velocity: target speed per rad of error"},
+           o.velocity_servo_gain);
+  v.number({"velocity_servo_damping", "N m s/rad", Range::leftOpen(0, 1000),
+            "velocity: torque per rad/s of speed error (MuJoCo kv)"},
+           o.velocity_servo_damping);
+  v.number({"velocity_servo_pitch_cap", "N m", Range::leftOpen(0, 100),
+            "velocity: torque limit of HipPitch, KneePitch, AnklePitch"},
+           o.velocity_servo_pitch_cap);
+  v.number({"velocity_servo_roll_cap", "N m", Range::leftOpen(0, 100),
+            "velocity: torque limit of HipYawPitch, HipRoll, AnkleRoll"},
+           o.velocity_servo_roll_cap);
+  v.number({"contact_time_constant", "s", Range::closed(2 * o.timestep, 1, "from 2 timestep"),
+            "MuJoCo solref of every geom: time constant"},
+           o.contact_time_constant);
+  v.number({"contact_damping_ratio", "", Range::closed(0.1, 5),
+            "MuJoCo solref of every geom: damping ratio"},
+           o.contact_damping_ratio);
+}
 
 /// Names the option ("mujoco.kp", ...), its value and range, or nullopt.
 std::optional<Error> validate(const ModelOptions& options);
