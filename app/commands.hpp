@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/preview_gains.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/control/preview_gains.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 #include "rstep/experiments/lipm_example_output.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 #ifdef RSTEP_HAVE_MUJOCO

@@ -58,10 +58,10 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/axis_controller.hpp"
-#include "rstep/core/preview_controller.hpp"
-#include "rstep/core/preview_gains.hpp"
-#include "rstep/core/step_modifier.hpp"
+#include "rstep/core/control/axis_controller.hpp"
+#include "rstep/core/control/preview_controller.hpp"
+#include "rstep/core/control/preview_gains.hpp"
+#include "rstep/core/control/step_modifier.hpp"
 
 // ---------------------------------------------------------------------------------------------
 // Heap allocation counter: every malloc-family call of the process (operator new and Eigen's

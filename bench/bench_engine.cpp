@@ -17,7 +17,7 @@
 
 #include "rstep/config/engine_loader.hpp"
 #include "rstep/config/robot_loader.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 #include "rstep/sim/lipm_robot.hpp"
 
 namespace {

@@ -1,27 +1,34 @@
-# rstep_core: controller, observer, step modification (and, later, the walking engine and
-# kinematics). Depends on Eigen alone: this is what a robot embeds.
+# rstep_core: what a robot embeds. Depends on Eigen alone. Folders (include/rstep/core/<group>/
+# and src/<group>/):
+#   common/      errors, parameter declarations and checks, small shared types, geometry
+#   control/     the paper's controller: LIPM, Riccati solver, gains, preview controller and
+#                observer, Algorithm 1, the delay compensation
+#   planning/    footsteps, reference ZMP, swing foot
+#   estimation/  sensors in, measured state out
+#   robot/       the robot description and the Nao's kinematics
+#   engine/      the walking engine's frame and the orientation controller
 add_library(rstep_core
-  src/axis_controller.cpp
-  src/dare.cpp
-  src/delay_compensation.cpp
-  src/expected.cpp
-  src/lipm.cpp
-  src/nao_kinematics.cpp
-  src/preview_buffer.cpp
-  src/preview_controller.cpp
-  src/preview_gains.cpp
-  src/robot_description.cpp
-  src/step_modifier.cpp
-  src/swing_leg.cpp
-  src/validation.cpp
-  src/parameter_declaration.cpp
-  src/orientation_controller.cpp
-  src/sensor_processing.cpp
-  src/walking_parameters.cpp
-  src/pattern_generator.cpp
-  src/polygon.cpp
-  src/zmp_generator.cpp
-  src/walking_engine.cpp
+  src/common/expected.cpp
+  src/common/parameter_declaration.cpp
+  src/common/polygon.cpp
+  src/common/validation.cpp
+  src/control/axis_controller.cpp
+  src/control/dare.cpp
+  src/control/delay_compensation.cpp
+  src/control/lipm.cpp
+  src/control/preview_buffer.cpp
+  src/control/preview_controller.cpp
+  src/control/preview_gains.cpp
+  src/control/step_modifier.cpp
+  src/planning/pattern_generator.cpp
+  src/planning/swing_leg.cpp
+  src/planning/walking_parameters.cpp
+  src/planning/zmp_generator.cpp
+  src/estimation/sensor_processing.cpp
+  src/robot/nao_kinematics.cpp
+  src/robot/robot_description.cpp
+  src/engine/orientation_controller.cpp
+  src/engine/walking_engine.cpp
 )
 add_library(rstep::core ALIAS rstep_core)
 target_include_directories(rstep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdio>
 
-#include "rstep/core/preview_controller.hpp"
+#include "rstep/core/control/preview_controller.hpp"
 
 int main() {
   // Gains are computed here, from the parameters (defaults: the paper's Nao2012 set).

@@ -3,15 +3,45 @@ include(GoogleTest)
 # Path of the shared data (the published example's input), beside the checkout.
 get_filename_component(RSTEP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
-# Each test carries its executable's name without "test_" as label (`ctest -L engine_parts`)
-# and a timeout well above its longest run (the demo: about 70 s in Release, minutes with ASan).
+# Each test carries its executable's name without "test_" as label (`ctest -L engine_parts`),
+# its group's label and a timeout well above its longest run (the demo: about 70 s in Release,
+# minutes with ASan). Groups: unit (one unit each, fast: `ctest -L unit`), scenario (closed
+# loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package, slow (over
+# 20 s in Release).
+set(RSTEP_GROUPS_test_core unit)
+set(RSTEP_GROUPS_test_realtime unit)
+set(RSTEP_GROUPS_test_allocation_counter unit)
+set(RSTEP_GROUPS_test_kinematics unit)
+set(RSTEP_GROUPS_test_kinematics_alloc unit)
+set(RSTEP_GROUPS_test_engine_parts unit)
+set(RSTEP_GROUPS_test_engine_parts_alloc unit)
+set(RSTEP_GROUPS_test_walking_plan unit)
+set(RSTEP_GROUPS_test_walking_alloc unit)
+set(RSTEP_GROUPS_test_engine_loader unit)
+set(RSTEP_GROUPS_test_walking_engine scenario)
+set(RSTEP_GROUPS_test_walking_engine_alloc scenario)
+set(RSTEP_GROUPS_test_experiments cli scenario slow)
+set(RSTEP_GROUPS_test_mpc_qp mpc)
+set(RSTEP_GROUPS_test_mpc mpc slow)
+set(RSTEP_GROUPS_test_mpc_timing mpc)
+set(RSTEP_GROUPS_test_mpc_alloc mpc)
+set(RSTEP_GROUPS_test_mujoco mujoco)
+set(RSTEP_GROUPS_test_mujoco_video mujoco)
+set(RSTEP_GROUPS_test_mujoco_experiments mujoco scenario slow)
 function(rstep_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE rstep::core GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${RSTEP_WARNINGS})
   target_compile_definitions(${name} PRIVATE RSTEP_SHARED_DIR="${RSTEP_SHARED_DIR}")
   string(REGEX REPLACE "^test_" "" label "${name}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${label}" TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # The labels are set by a script that ctest reads after the discovered tests (a list does
+  # not survive gtest_discover_tests' PROPERTIES): ${name}_TESTS holds their names.
+  set(labels ${label} ${RSTEP_GROUPS_${name}})
+  set(script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE ${script} "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} "
+                       "PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
 endfunction()
 
 # An "allocates nothing" test: its own executable, with the global operator new and the

@@ -11,7 +11,7 @@
 #include <limits>
 #include <vector>
 
-#include "rstep/core/axis_controller.hpp"
+#include "rstep/core/control/axis_controller.hpp"
 #include "test_support.hpp"
 
 namespace rstep {

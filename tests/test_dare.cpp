@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "rstep/core/dare.hpp"
+#include "rstep/core/control/dare.hpp"
 #include "test_support.hpp"
 
 namespace rstep {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "rstep/core/parameter_declaration.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/common/parameter_declaration.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 
 namespace rstep {
 namespace {

@@ -7,7 +7,7 @@
 #include <deque>
 #include <limits>
 
-#include "rstep/core/preview_buffer.hpp"
+#include "rstep/core/control/preview_buffer.hpp"
 
 namespace rstep {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "rstep/core/preview_controller.hpp"
+#include "rstep/core/control/preview_controller.hpp"
 #include "test_support.hpp"
 
 namespace rstep {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/dare.hpp"
-#include "rstep/core/preview_gains.hpp"
+#include "rstep/core/control/dare.hpp"
+#include "rstep/core/control/preview_gains.hpp"
 #include "test_support.hpp"
 
 namespace rstep {

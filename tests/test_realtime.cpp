@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "counting_new.hpp"
-#include "rstep/core/axis_controller.hpp"
-#include "rstep/core/preview_buffer.hpp"
-#include "rstep/core/preview_controller.hpp"
-#include "rstep/core/step_modifier.hpp"
+#include "rstep/core/control/axis_controller.hpp"
+#include "rstep/core/control/preview_buffer.hpp"
+#include "rstep/core/control/preview_controller.hpp"
+#include "rstep/core/control/step_modifier.hpp"
 #include "test_support.hpp"
 
 namespace rstep {

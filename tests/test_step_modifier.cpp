@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/preview_controller.hpp"
-#include "rstep/core/step_modifier.hpp"
+#include "rstep/core/control/preview_controller.hpp"
+#include "rstep/core/control/step_modifier.hpp"
 #include "test_support.hpp"
 
 namespace rstep {

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-#include "rstep/core/preview_gains.hpp"
+#include "rstep/core/control/preview_gains.hpp"
 
 namespace rstep::test {
 

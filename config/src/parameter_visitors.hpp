@@ -1,5 +1,5 @@
 // Internal to rstep_config: the visitor of the parameter declarations
-// (rstep/core/parameter_declaration.hpp) that reads YAML.
+// (rstep/core/common/parameter_declaration.hpp) that reads YAML.
 #pragma once
 
 #include <charconv>
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "rstep/config/parameter_text.hpp"
-#include "rstep/core/parameter_declaration.hpp"
+#include "rstep/core/common/parameter_declaration.hpp"
 #include "yaml_reader.hpp"
 
 namespace rstep::config::detail {

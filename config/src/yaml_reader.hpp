@@ -18,7 +18,7 @@
 #include <system_error>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
+#include "rstep/core/common/expected.hpp"
 
 namespace rstep::config::detail {
 

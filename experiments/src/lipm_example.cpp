@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "rstep/core/axis_controller.hpp"
+#include "rstep/core/control/axis_controller.hpp"
 
 namespace rstep::experiments {
 namespace {

@@ -12,7 +12,7 @@
 #include <thread>
 #include <utility>
 
-#include "rstep/core/validation.hpp"
+#include "rstep/core/common/validation.hpp"
 #include "rstep/experiments/process_group.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/experiments/seed.hpp"

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <utility>
 
-#include "rstep/core/validation.hpp"
+#include "rstep/core/common/validation.hpp"
 #include "rstep/experiments/report.hpp"
 
 namespace rstep::experiments {

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "rstep/core/validation.hpp"
+#include "rstep/core/common/validation.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/sim/lipm_robot.hpp"
 

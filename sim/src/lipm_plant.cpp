@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "rstep/core/validation.hpp"
+#include "rstep/core/common/validation.hpp"
 
 namespace rstep::sim {
 namespace {}  // namespace

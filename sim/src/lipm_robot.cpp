@@ -6,8 +6,8 @@
 #include <cmath>
 #include <utility>
 
-#include "rstep/core/orientation_controller.hpp"
-#include "rstep/core/swing_leg.hpp"
+#include "rstep/core/engine/orientation_controller.hpp"
+#include "rstep/core/planning/swing_leg.hpp"
 
 namespace rstep::sim {
 namespace {

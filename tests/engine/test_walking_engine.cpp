@@ -12,7 +12,7 @@
 
 #include "kinematics_test_support.hpp"
 #include "rstep/config/engine_loader.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 #include "rstep/experiments/walk.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 #include "rstep/sim/lipm_robot.hpp"

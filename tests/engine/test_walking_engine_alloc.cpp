@@ -8,7 +8,7 @@
 #include "counting_new.hpp"
 #include "kinematics_test_support.hpp"
 #include "rstep/config/engine_loader.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 #include "rstep/sim/lipm_robot.hpp"
 
 namespace rstep {

@@ -1,7 +1,7 @@
 // Shared fixtures of the engine-part tests: the Nao's feet (nao.md) built in code.
 #pragma once
 
-#include "rstep/core/robot_description.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 
 namespace rstep::test {
 

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "rstep/core/delay_compensation.hpp"
-#include "rstep/core/lipm.hpp"
+#include "rstep/core/control/delay_compensation.hpp"
+#include "rstep/core/control/lipm.hpp"
 
 namespace rstep {
 namespace {

@@ -11,9 +11,9 @@
 
 #include "counting_new.hpp"
 #include "engine_parts_support.hpp"
-#include "rstep/core/orientation_controller.hpp"
-#include "rstep/core/sensor_processing.hpp"
-#include "rstep/core/swing_leg.hpp"
+#include "rstep/core/engine/orientation_controller.hpp"
+#include "rstep/core/estimation/sensor_processing.hpp"
+#include "rstep/core/planning/swing_leg.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 
 namespace rstep {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <numbers>
 
-#include "rstep/core/orientation_controller.hpp"
+#include "rstep/core/engine/orientation_controller.hpp"
 
 namespace rstep {
 namespace {

@@ -9,8 +9,8 @@
 #include <random>
 
 #include "engine_parts_support.hpp"
-#include "rstep/core/orientation_controller.hpp"
-#include "rstep/core/sensor_processing.hpp"
+#include "rstep/core/engine/orientation_controller.hpp"
+#include "rstep/core/estimation/sensor_processing.hpp"
 
 namespace rstep {
 namespace {

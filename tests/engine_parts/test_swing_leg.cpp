@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "rstep/core/swing_leg.hpp"
+#include "rstep/core/planning/swing_leg.hpp"
 
 namespace rstep {
 namespace {

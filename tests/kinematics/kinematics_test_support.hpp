@@ -13,8 +13,8 @@
 #include <string>
 
 #include "rstep/config/robot_loader.hpp"
-#include "rstep/core/nao_kinematics.hpp"
-#include "rstep/core/robot_description.hpp"
+#include "rstep/core/robot/nao_kinematics.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 
 namespace rstep::test {
 

@@ -7,7 +7,7 @@ function(rstep_mpi_test name)
   add_test(NAME ${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_equality.sh $<TARGET_FILE:rstep>
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
-  set_tests_properties(${name} PROPERTIES LABELS "mpi" TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(${name} PROPERTIES LABELS "mpi;cli;slow" TIMEOUT 300 RUN_SERIAL TRUE)
 endfunction()
 
 rstep_mpi_test(Mpi.EnvelopeOnTheLipmRobotIsTheSameOnThreeRanks

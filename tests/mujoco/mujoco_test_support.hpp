@@ -10,7 +10,7 @@
 
 #include "../kinematics/kinematics_test_support.hpp"
 #include "rstep/config/engine_loader.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 #include "rstep/mujoco/simulation.hpp"
 #include "rstep/mujoco/stance.hpp"
 

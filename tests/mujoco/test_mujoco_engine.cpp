@@ -7,7 +7,7 @@
 #include <string>
 
 #include "mujoco_test_support.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 
 namespace rstep::test {
 namespace {

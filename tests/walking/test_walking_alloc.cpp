@@ -14,10 +14,10 @@
 #include <new>
 
 #include "counting_new.hpp"
-#include "rstep/core/pattern_generator.hpp"
-#include "rstep/core/step_modifier.hpp"
-#include "rstep/core/walking_parameters.hpp"
-#include "rstep/core/zmp_generator.hpp"
+#include "rstep/core/control/step_modifier.hpp"
+#include "rstep/core/planning/pattern_generator.hpp"
+#include "rstep/core/planning/walking_parameters.hpp"
+#include "rstep/core/planning/zmp_generator.hpp"
 
 namespace rstep {
 namespace {

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/pattern_generator.hpp"
-#include "rstep/core/preview_gains.hpp"
-#include "rstep/core/step_modifier.hpp"
-#include "rstep/core/walking_parameters.hpp"
-#include "rstep/core/zmp_generator.hpp"
+#include "rstep/core/control/preview_gains.hpp"
+#include "rstep/core/control/step_modifier.hpp"
+#include "rstep/core/planning/pattern_generator.hpp"
+#include "rstep/core/planning/walking_parameters.hpp"
+#include "rstep/core/planning/zmp_generator.hpp"
 #include "walking_test_support.hpp"
 
 namespace rstep {

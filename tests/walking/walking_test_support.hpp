@@ -13,9 +13,9 @@
 #include <map>
 #include <vector>
 
-#include "rstep/core/pattern_generator.hpp"
-#include "rstep/core/walking_parameters.hpp"
-#include "rstep/core/zmp_generator.hpp"
+#include "rstep/core/planning/pattern_generator.hpp"
+#include "rstep/core/planning/walking_parameters.hpp"
+#include "rstep/core/planning/zmp_generator.hpp"
 
 namespace rstep::test {
 

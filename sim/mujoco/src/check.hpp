@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/parameter_declaration.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/common/parameter_declaration.hpp"
 
 namespace rstep::mujoco::detail {
 

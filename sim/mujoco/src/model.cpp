@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "check.hpp"
-#include "rstep/core/nao_kinematics.hpp"
+#include "rstep/core/robot/nao_kinematics.hpp"
 
 namespace rstep::mujoco {
 namespace {

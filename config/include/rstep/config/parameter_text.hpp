@@ -1,4 +1,4 @@
-// Visitors of the parameter declarations (rstep/core/parameter_declaration.hpp) that write
+// Visitors of the parameter declarations (rstep/core/common/parameter_declaration.hpp) that write
 // text: the parameters as YAML (every key, its value, unit and meaning) and the docs' tables
 // (key, unit, default, allowed values, meaning). For any struct with a visit().
 #pragma once
@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "rstep/core/parameter_declaration.hpp"
+#include "rstep/core/common/parameter_declaration.hpp"
 
 namespace rstep::config {
 

@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <string_view>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/robot_description.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 
 namespace rstep::config {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 
 namespace rstep::experiments {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/preview_gains.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/control/preview_gains.hpp"
 
 namespace rstep::experiments {
 

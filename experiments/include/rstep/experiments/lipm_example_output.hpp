@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
+#include "rstep/core/common/expected.hpp"
 #include "rstep/experiments/lipm_example.hpp"
 #include "rstep/experiments/report.hpp"
 

@@ -1,8 +1,8 @@
 // The push-recovery envelope (envelope.hpp) on the simulated Nao in MuJoCo.
 #pragma once
 
-#include "rstep/core/robot_description.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 #include "rstep/experiments/envelope.hpp"
 #include "rstep/experiments/mujoco_walk.hpp"
 

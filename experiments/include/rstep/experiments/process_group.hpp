@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
+#include "rstep/core/common/expected.hpp"
 
 namespace rstep::experiments {
 

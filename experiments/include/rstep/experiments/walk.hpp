@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/robot_description.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 

@@ -46,7 +46,7 @@
 #include <optional>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
+#include "rstep/core/common/expected.hpp"
 #include "rstep/mpc/qp_solver.hpp"
 
 namespace rstep::mpc {

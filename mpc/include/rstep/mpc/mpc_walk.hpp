@@ -17,7 +17,7 @@
 #include <functional>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
+#include "rstep/core/common/expected.hpp"
 #include "rstep/mpc/herdt_mpc.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 

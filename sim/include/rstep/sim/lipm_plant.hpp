@@ -36,8 +36,8 @@
 #include <random>
 #include <span>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/polygon.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/common/polygon.hpp"
 
 namespace rstep::sim {
 
@@ -102,7 +102,8 @@ struct PlantMeasurement {
 
 enum class FallReason : std::uint8_t { kNone, kZmpOutside, kCapturePointOutside };
 
-// Support polygons: convexHull, distanceOutside, projectIntoPolygon (rstep/core/polygon.hpp).
+// Support polygons: convexHull, distanceOutside, projectIntoPolygon
+// (rstep/core/common/polygon.hpp).
 
 class LipmPlant {
  public:

@@ -31,10 +31,10 @@
 #include <array>
 #include <span>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/robot_description.hpp"
-#include "rstep/core/sensor_processing.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
+#include "rstep/core/estimation/sensor_processing.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 
 namespace rstep::sim {

@@ -29,10 +29,10 @@
 #include <string>
 #include <string_view>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/nao_kinematics.hpp"
-#include "rstep/core/parameter_declaration.hpp"
-#include "rstep/core/robot_description.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/common/parameter_declaration.hpp"
+#include "rstep/core/robot/nao_kinematics.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 
 struct mjModel_;
 struct mjData_;

@@ -34,11 +34,11 @@
 #include <string_view>
 #include <vector>
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/nao_kinematics.hpp"
-#include "rstep/core/robot_description.hpp"
-#include "rstep/core/sensor_processing.hpp"
-#include "rstep/core/side.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/common/side.hpp"
+#include "rstep/core/estimation/sensor_processing.hpp"
+#include "rstep/core/robot/nao_kinematics.hpp"
+#include "rstep/core/robot/robot_description.hpp"
 #include "rstep/mujoco/model.hpp"
 
 namespace rstep::mujoco {

@@ -3,8 +3,8 @@
 // pose of runs without a walking engine).
 #pragma once
 
-#include "rstep/core/expected.hpp"
-#include "rstep/core/nao_kinematics.hpp"
+#include "rstep/core/common/expected.hpp"
+#include "rstep/core/robot/nao_kinematics.hpp"
 
 namespace rstep::mujoco {
 

@@ -14,7 +14,7 @@
 #include <numbers>
 #include <optional>
 
-#include "rstep/core/expected.hpp"
+#include "rstep/core/common/expected.hpp"
 #include "rstep/mujoco/simulation.hpp"
 
 namespace rstep::mujoco {

@@ -1,0 +1,140 @@
+// Parameters declared once. Each parameter struct has a `visit(parameters, visitor)` next to it
+// that lists every field with its key as the YAML file spells it, unit, allowed values and a
+// one-line meaning (the default is the struct's initialiser). Validation (here), the YAML
+// loader and writer and the generated parameter tables (rstep_config) are visitors of that list.
+//
+// A visitor provides:
+//   section(key, meaning, f)      f() visits the fields of the named part ("preview", ...)
+//   number(Field, double&)        a real number
+//   integer(Field, int&)          an integer (the range's bounds are integers)
+//   numbers(Field, Numbers)       a fixed-length list (std::array, Eigen vector, diagonal)
+//   flag(key, meaning, bool&)
+//   choice(key, meaning, E&, names)  an enum whose values are 0..names.size()-1, by name
+#pragma once
+
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rstep/core/common/expected.hpp"
+
+namespace rstep {
+
+/// The values a declared number may take: from lo to hi, either end open or infinite. A range
+/// may be computed from other fields (visit() sees the values of the struct it visits); `note`
+/// then says in words what the bounds are, e.g. ">= 2 foot.inner, <= 2 lateral_distance".
+struct Range {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+  std::string_view note{};
+
+  static constexpr Range finite(std::string_view note = {}) {
+    return {-kInf, kInf, false, false, note};
+  }
+  static constexpr Range positive(std::string_view note = {}) {
+    return {0, kInf, true, false, note};
+  }
+  static constexpr Range nonNegative(std::string_view note = {}) {
+    return {0, kInf, false, false, note};
+  }
+  /// [lo, hi]
+  static constexpr Range closed(double lo, double hi, std::string_view note = {}) {
+    return {lo, hi, false, false, note};
+  }
+  /// (lo, hi]
+  static constexpr Range leftOpen(double lo, double hi, std::string_view note = {}) {
+    return {lo, hi, true, false, note};
+  }
+  /// (lo, hi)
+  static constexpr Range open(double lo, double hi, std::string_view note = {}) {
+    return {lo, hi, true, true, note};
+  }
+  [[nodiscard]] bool contains(double value) const noexcept;
+};
+
+/// One declared field: key (as in the file), unit ("" for a pure number), allowed values and
+/// its meaning in a line.
+struct Field {
+  std::string_view key;
+  std::string_view unit;
+  Range range;
+  std::string_view meaning;
+};
+
+/// A fixed-length run of numbers in memory: a std::array, an Eigen vector or a matrix's
+/// diagonal (stride size + 1).
+struct Numbers {
+  double* data = nullptr;
+  int size = 0;
+  int stride = 1;
+  [[nodiscard]] double& operator[](int i) const noexcept { return data[i * stride]; }
+};
+
+template <class Array>
+Numbers numbersOf(Array& a) noexcept {
+  return {a.data(), static_cast<int>(a.size()), 1};
+}
+template <class Square>
+Numbers diagonalOf(Square& m) noexcept {
+  return {m.data(), static_cast<int>(m.rows()), static_cast<int>(m.rows()) + 1};
+}
+
+/// The allowed values in words, as messages and the docs print them: "> 0", "in [0.05, 2]",
+/// "in 1..16" (integers), or the range's note when it has one and `prefer_note`.
+std::string describe(const Range& range, bool integer, bool prefer_note = false);
+
+/// "<name> = <value>: must be finite and <range> (<unit>; <note>)" unless the range holds it.
+std::optional<Error> checkNumber(std::string_view name, double value, const Range& range,
+                                 std::string_view unit, bool integer = false);
+
+/// "one of a, b, c" for a choice's names.
+std::string listChoices(const std::string_view* names, std::size_t count);
+
+/// The visitor that checks every declared value against its range (and every choice against
+/// its names); keeps the first refusal, named with its dotted key.
+class DeclaredRangeCheck {
+ public:
+  explicit DeclaredRangeCheck(std::string_view prefix) { path_.emplace_back(prefix); }
+
+  template <class F>
+  void section(std::string_view key, std::string_view /*meaning*/, F&& visit_fields) {
+    path_.emplace_back(key);
+    visit_fields();
+    path_.pop_back();
+  }
+  void number(const Field& f, double& value);
+  void integer(const Field& f, int& value);
+  void numbers(const Field& f, Numbers values);
+  void flag(std::string_view, std::string_view, bool&) noexcept {}
+  template <class E, std::size_t N>
+  void choice(std::string_view key, std::string_view, E& value,
+              const std::array<std::string_view, N>& names) {
+    const auto index = static_cast<std::size_t>(value);
+    if (error || index < N) return;
+    error = Error{name(key), std::to_string(index), "must be " + listChoices(names.data(), N)};
+  }
+
+  std::optional<Error> error;
+
+ private:
+  [[nodiscard]] std::string name(std::string_view key) const;
+  std::vector<std::string_view> path_;
+};
+
+/// The first declared field of `parameters` outside its range, named "<prefix>.<key>". The
+/// checks between fields that no single range expresses stay in each validate().
+template <class P>
+std::optional<Error> checkDeclared(const P& parameters, std::string_view prefix) {
+  P copy = parameters;  // visit() takes the fields by reference, for the loader
+  DeclaredRangeCheck check(prefix);
+  visit(copy, check);
+  return check.error;
+}
+
+}  // namespace rstep

@@ -1,0 +1,76 @@
+#include "rstep/core/control/preview_controller.hpp"
+
+namespace rstep {
+
+Expected<PreviewController> PreviewController::create(const PreviewParameters& preview,
+                                                      const StepModifierParameters& modifier) {
+  auto gains = computePreviewGains(preview);
+  if (!gains) return gains.error();
+  PreviewController out;
+  out.gains_ = std::make_unique<const PreviewGains>(std::move(gains).value());
+  auto step_modifier = StepModifier::create(modifier, *out.gains_);
+  if (!step_modifier) return step_modifier.error();
+  out.modifier_.emplace(std::move(step_modifier).value());
+  for (auto& axis : out.axes_) axis.initialize(*out.gains_);
+  return out;
+}
+
+void PreviewController::reset(const Eigen::Vector3d& state_x, const Eigen::Vector3d& state_y,
+                              std::int64_t frame) noexcept {
+  axes_[0].reset(state_x, frame);
+  axes_[1].reset(state_y, frame);
+  modifier_->reset();
+}
+
+bool PreviewController::pushReference(double zmp_x, double zmp_y) noexcept {
+  if (axes_[0].reference().full() || axes_[1].reference().full()) return false;
+  axes_[0].reference().push(zmp_x);
+  axes_[1].reference().push(zmp_y);
+  return true;
+}
+
+unsigned PreviewController::step(const std::array<AxisMeasurement, 2>* measurement,
+                                 std::span<const PlannedStep> steps,
+                                 ControllerFrame& out) noexcept {
+  const std::int64_t now = axes_[0].frame();
+  out.status = kFrameOk;
+  for (std::size_t i = 0; i < 2; ++i) {
+    out.status |= axes_[i].step(measurement ? &(*measurement)[i] : nullptr, out.axes[i]);
+  }
+  out.decision = Decision{};
+  if (out.status & kPreviewIncomplete) return out.status;
+
+  // Algorithm 1 on this frame's observer errors; the shift acts from u[k+1] on (Theorem 1).
+  out.decision = modifier_->decide(now, {out.axes[0].error, out.axes[1].error}, steps);
+  out.status |= out.decision.status;
+  for (int i = 0; i < out.decision.count; ++i) {
+    const Modification& m = out.decision.items[static_cast<std::size_t>(i)];
+    axes_[static_cast<std::size_t>(m.axis)].reference().add(m.from_frame, m.amount);
+  }
+  return out.status;
+}
+
+unsigned PreviewController::holdZmp(const Eigen::Vector2d& held, AntiWindup anti_windup,
+                                    ControllerFrame& out) noexcept {
+  unsigned axes_held = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    AxisController& a = axes_[static_cast<std::size_t>(axis)];
+    AxisFrame& f = out.axes[static_cast<std::size_t>(axis)];
+    Eigen::Vector3d xh = a.observedState();
+    // v[k+1] = v[k] + xh[k+1](2) - p_ref[k+1] was added with the unsaturated ZMP.
+    const bool axis_held = held(axis) != xh(2);
+    if (anti_windup == AntiWindup::kHeldError) {
+      a.adjustIntegratedError(held(axis) - xh(2));
+    } else if (anti_windup == AntiWindup::kFreeze && axis_held) {
+      a.adjustIntegratedError(f.reference_zmp - xh(2));
+    }
+    if (axis_held) axes_held |= 1u << axis;
+    xh(2) = held(axis);
+    a.setObservedState(xh);
+    f.next(2) = held(axis);
+    f.integrated_error = a.integratedError();
+  }
+  return axes_held;
+}
+
+}  // namespace rstep
