@@ -12,7 +12,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "rstep/config/engine_loader.hpp"
@@ -144,5 +146,45 @@ void BM_EngineFrameMujocoParameters(benchmark::State& state) {
   timeFrames(state, parameters);
 }
 BENCHMARK(BM_EngineFrameMujocoParameters);
+
+// Where the frame's time goes: the same replay with stage timing on, each stage's median and
+// 99th percentile over all frames (counters <stage>_med_us, <stage>_p99_us). The clock reads
+// themselves add about 10 x 20 ns to the frame.
+void BM_EngineFrameStages(benchmark::State& state) {
+  const Recording* r = recording();
+  if (r == nullptr) {
+    state.SkipWithError("data/robots/nao_v5.yaml not loadable");
+    return;
+  }
+  auto engine = rstep::WalkingEngine::create(*robot(), engineParameters());
+  if (!engine) {
+    state.SkipWithError("engine");
+    return;
+  }
+  engine->setStageTiming(true);
+  std::array<std::vector<double>, rstep::kEngineStageCount> ns;
+  for (auto& v : ns) v.reserve(1 << 18);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    if (i == r->requests.size()) {
+      state.PauseTiming();
+      engine->reset();
+      i = 0;
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(engine->step(r->requests[i], r->sensors[i]));
+    const auto& stage = engine->stageNanoseconds();
+    for (std::size_t j = 0; j < stage.size(); ++j) {
+      if (ns[j].size() < ns[j].capacity()) ns[j].push_back(static_cast<double>(stage[j]));
+    }
+    ++i;
+  }
+  for (std::size_t j = 0; j < ns.size(); ++j) {
+    const std::string name(rstep::kEngineStageNames[j]);
+    state.counters[name + "_med_us"] = percentile(ns[j], 0.5) * 1e-3;
+    state.counters[name + "_p99_us"] = percentile(ns[j], 0.99) * 1e-3;
+  }
+}
+BENCHMARK(BM_EngineFrameStages);
 
 }  // namespace

@@ -643,6 +643,27 @@ TEST(WalkingEngine, OccasionalBadSensorsAreBridgedByTheFallbacks) {
   EXPECT_FALSE(loop.robot.plant().fell());
 }
 
+TEST(WalkingEngine, StageTimingMeasuresEveryStageOnlyWhenOn) {
+  ClosedLoop loop = ClosedLoop::make();
+  const WalkRequest request{0.1, 0.0, 0.0, true};
+  for (int k = 0; k < 50; ++k) loop.step(request, loop.robot.sensors());
+  for (std::int64_t ns : loop.engine.stageNanoseconds()) EXPECT_EQ(ns, 0);
+  loop.engine.setStageTiming(true);
+  std::array<std::int64_t, kEngineStageCount> total{};
+  for (int k = 0; k < 50; ++k) {
+    loop.step(request, loop.robot.sensors());
+    for (std::size_t j = 0; j < total.size(); ++j) total[j] += loop.engine.stageNanoseconds()[j];
+  }
+  for (std::size_t j = 0; j < total.size(); ++j) {
+    EXPECT_GE(total[j], 0) << kEngineStageNames[j];
+  }
+  // The stages that do real work take measurable time over 50 frames.
+  EXPECT_GT(total[static_cast<std::size_t>(EngineStage::kControl)], 0);
+  EXPECT_GT(total[static_cast<std::size_t>(EngineStage::kSolveJoints)], 0);
+  loop.engine.setStageTiming(false);
+  for (std::int64_t ns : loop.engine.stageNanoseconds()) EXPECT_EQ(ns, 0);
+}
+
 TEST(WalkingEngine, TwoEnginesAreIndependentAndResetReturnsToStanding) {
   ClosedLoop a = ClosedLoop::make();
   ClosedLoop b = ClosedLoop::make();

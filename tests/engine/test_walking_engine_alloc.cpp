@@ -15,10 +15,11 @@ namespace rstep {
 namespace {
 
 /// Walks, turns, stops, is pushed and gets bad sensors; counts the allocations of step().
-void expectNoAllocation(EngineParameters parameters) {
+void expectNoAllocation(EngineParameters parameters, bool stage_timing = false) {
   parameters.sensors.delay_frames = 0;
   auto engine = WalkingEngine::create(test::naoV5(), parameters);
   ASSERT_TRUE(engine);
+  engine->setStageTiming(stage_timing);
   sim::LipmPlantParameters plant;
   plant.mass = totalMass(test::naoV5());
   plant.com_noise_std.setConstant(0.001);
@@ -56,6 +57,10 @@ void expectNoAllocation(EngineParameters parameters) {
 }
 
 TEST(WalkingEngineAllocation, StepAllocatesNothing) { expectNoAllocation(EngineParameters{}); }
+
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithStageTiming) {
+  expectNoAllocation(EngineParameters{}, true);
+}
 
 TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheCapturePointBaseline) {
   EngineParameters parameters;

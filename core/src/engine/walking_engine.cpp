@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -48,6 +49,27 @@ int supportPolygon(const std::array<FootPose, kSideCount>& foot, Phase phase, Si
   }
   return convexHull(std::span<const Eigen::Vector2d>(points.data(), n), hull);
 }
+
+/// Each stage's time when stage timing is on; reads no clock when it is off.
+class StageClock {
+ public:
+  StageClock(bool enabled, std::array<std::int64_t, kEngineStageCount>& out) noexcept
+      : enabled_(enabled), out_(out) {
+    if (enabled_) last_ = std::chrono::steady_clock::now();
+  }
+  void lap(EngineStage stage) noexcept {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    out_[static_cast<std::size_t>(stage)] =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  bool enabled_;
+  std::array<std::int64_t, kEngineStageCount>& out_;
+  std::chrono::steady_clock::time_point last_{};
+};
 
 }  // namespace
 
@@ -141,6 +163,9 @@ struct WalkingEngine::Impl {
       return {hull.data(), static_cast<std::size_t>(hull_count)};
     }
   };
+
+  bool stage_timing = false;
+  std::array<std::int64_t, kEngineStageCount> stage_ns{};
 
   void reset(const Pose2& centre) noexcept;
   /// One frame: the stages below, in this order.
@@ -250,6 +275,19 @@ void WalkingEngine::setReactiveStepping(bool enabled) noexcept {
     impl_->parameters.modifier.enabled = enabled;
     impl_->controller.modifier().setEnabled(impl_->algorithm1());
   }
+}
+
+void WalkingEngine::setStageTiming(bool enabled) noexcept {
+  if (impl_) {
+    impl_->stage_timing = enabled;
+    impl_->stage_ns = {};
+  }
+}
+
+const std::array<std::int64_t, kEngineStageCount>& WalkingEngine::stageNanoseconds()
+    const noexcept {
+  static constexpr std::array<std::int64_t, kEngineStageCount> kNone{};
+  return impl_ ? impl_->stage_ns : kNone;
 }
 
 const EngineSignals& WalkingEngine::signals() const noexcept {
@@ -591,6 +629,7 @@ void WalkingEngine::Impl::applyDecision(const Decision& decision) noexcept {
 void WalkingEngine::Impl::step(const WalkRequest& request,
                                const SensorFrame& sensor_frame) noexcept {
   if (fallen != FallCause::kNone) {
+    stage_ns = {};
     holdFallen();
     return;
   }
@@ -599,15 +638,25 @@ void WalkingEngine::Impl::step(const WalkRequest& request,
   s.next = frame + 1;
   signals.flags = kEngineOk;
   signals.zmp_held = {};
+  StageClock clock(stage_timing, stage_ns);
   planFrame(request, s);
+  clock.lap(EngineStage::kPlanFrame);
   measure(sensor_frame, s);
+  clock.lap(EngineStage::kMeasure);
   control(s);
+  clock.lap(EngineStage::kControl);
   placeFeet(s);
+  clock.lap(EngineStage::kPlaceFeet);
   holdZmp(s);
+  clock.lap(EngineStage::kHoldZmp);
   orient(s);
+  clock.lap(EngineStage::kOrient);
   guardFall(s);
+  clock.lap(EngineStage::kGuardFall);
   solveJoints(s);
+  clock.lap(EngineStage::kSolveJoints);
   publish(s);
+  clock.lap(EngineStage::kPublish);
   frame = s.next;
 }
 

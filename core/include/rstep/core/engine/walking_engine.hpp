@@ -252,6 +252,23 @@ void visit(EngineParameters& p, V& v) {
 /// Also checks consistency: preview.dt == walking.frame_period == sensors.control_period.
 std::optional<Error> validate(const EngineParameters& parameters);
 
+/// The stages of one frame, in their order (the header's comment describes each).
+enum class EngineStage : std::uint8_t {
+  kPlanFrame,
+  kMeasure,
+  kControl,
+  kPlaceFeet,
+  kHoldZmp,
+  kOrient,
+  kGuardFall,
+  kSolveJoints,
+  kPublish,
+};
+inline constexpr std::size_t kEngineStageCount = 9;
+inline constexpr std::array<std::string_view, kEngineStageCount> kEngineStageNames{
+    "planFrame", "measure",   "control",     "placeFeet", "holdZmp",
+    "orient",    "guardFall", "solveJoints", "publish"};
+
 /// Flags of one engine frame (bit set = it happened).
 enum EngineFlag : std::uint32_t {
   kEngineOk = 0,
@@ -355,6 +372,14 @@ class WalkingEngine {
 
   /// Switches reactive stepping (Algorithm 1) on or off at run time.
   void setReactiveStepping(bool enabled) noexcept;
+
+  /// Times each stage of every following frame with the steady clock (off by default: then no
+  /// clock is read). For profiling (the engine-frame benchmark's breakdown).
+  void setStageTiming(bool enabled) noexcept;
+  /// The last frame's time per stage [ns], by EngineStage; zeros without stage timing or on a
+  /// frame the fall guard held.
+  [[nodiscard]] const std::array<std::int64_t, kEngineStageCount>& stageNanoseconds()
+      const noexcept;
 
   [[nodiscard]] bool initialized() const noexcept { return impl_ != nullptr; }
   [[nodiscard]] const EngineSignals& signals() const noexcept;
