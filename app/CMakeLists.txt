@@ -7,8 +7,8 @@ target_compile_options(rstep PRIVATE ${RSTEP_WARNINGS})
 # the current directory.
 target_compile_definitions(rstep PRIVATE RSTEP_VERSION="${PROJECT_VERSION}"
                                          RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# `rstep experiment timing` needs the MPC baseline (mpc/, added after app/: same condition).
-if(RSTEP_BUILD_MPC AND EXISTS ${PROJECT_SOURCE_DIR}/mpc/CMakeLists.txt)
+# `rstep experiment timing` needs the MPC baseline (the root adds mpc/ before app/).
+if(TARGET rstep_mpc_walk)
   target_sources(rstep PRIVATE cmd_timing.cpp)
   target_link_libraries(rstep PRIVATE rstep::mpc_walk)
   target_compile_definitions(rstep PRIVATE RSTEP_HAVE_MPC=1)

@@ -7,6 +7,8 @@ add_library(rstep_config
   src/engine_loader.cpp
 )
 add_library(rstep::config ALIAS rstep_config)
-target_include_directories(rstep_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rstep_config PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(rstep_config PUBLIC cxx_std_20)
 target_link_libraries(rstep_config PUBLIC rstep::core PRIVATE yaml-cpp)
 target_compile_options(rstep_config PRIVATE ${RSTEP_WARNINGS})

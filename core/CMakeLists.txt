@@ -23,6 +23,8 @@ add_library(rstep_core
   src/walking_engine.cpp
 )
 add_library(rstep::core ALIAS rstep_core)
-target_include_directories(rstep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rstep_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(rstep_core PUBLIC cxx_std_20)
 target_link_libraries(rstep_core PUBLIC Eigen3::Eigen)
 target_compile_options(rstep_core PRIVATE ${RSTEP_WARNINGS})

@@ -9,7 +9,9 @@ add_library(rstep_experiments
   src/process_group.cpp
 )
 add_library(rstep::experiments ALIAS rstep_experiments)
-target_include_directories(rstep_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rstep_experiments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(rstep_experiments PUBLIC cxx_std_20)
 target_link_libraries(rstep_experiments PUBLIC rstep::core rstep::sim)
 target_compile_options(rstep_experiments PRIVATE ${RSTEP_WARNINGS})
 target_sources(rstep_experiments PRIVATE src/trial_statistics.cpp)
@@ -23,10 +25,9 @@ if(RSTEP_WITH_MPI)
 endif()
 
 # rstep_mujoco_experiments: the walk and the trial experiments on the MuJoCo Nao. Depends on
-# rstep::experiments, rstep::mujoco and the core (never the reverse). rstep_mujoco is defined
-# later (the root adds sim/mujoco after experiments/), so this tests the condition under which
-# the root adds it; the link names are resolved when the build is generated.
-if(RSTEP_BUILD_MUJOCO AND EXISTS ${PROJECT_SOURCE_DIR}/sim/mujoco/CMakeLists.txt)
+# rstep::experiments, rstep::mujoco and the core (never the reverse); the root adds sim/mujoco
+# before experiments/.
+if(TARGET rstep_mujoco)
   find_package(Threads REQUIRED)
   add_library(rstep_mujoco_experiments
     src/mujoco_walk.cpp
@@ -36,5 +37,6 @@ if(RSTEP_BUILD_MUJOCO AND EXISTS ${PROJECT_SOURCE_DIR}/sim/mujoco/CMakeLists.txt
   add_library(rstep::mujoco_experiments ALIAS rstep_mujoco_experiments)
   target_link_libraries(rstep_mujoco_experiments PUBLIC rstep::experiments rstep::mujoco
                                                         rstep::core PRIVATE Threads::Threads)
+  target_compile_features(rstep_mujoco_experiments PUBLIC cxx_std_20)
   target_compile_options(rstep_mujoco_experiments PRIVATE ${RSTEP_WARNINGS})
 endif()

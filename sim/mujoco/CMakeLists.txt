@@ -25,6 +25,8 @@ add_library(rstep_mujoco
   src/video.cpp
 )
 add_library(rstep::mujoco ALIAS rstep_mujoco)
-target_include_directories(rstep_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rstep_mujoco PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(rstep_mujoco PUBLIC cxx_std_20)
 target_link_libraries(rstep_mujoco PUBLIC rstep::core PRIVATE mujoco::mujoco glfw)
 target_compile_options(rstep_mujoco PRIVATE ${RSTEP_WARNINGS})
