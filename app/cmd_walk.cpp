@@ -28,6 +28,14 @@ namespace fs = std::filesystem;
 
 fs::path shippedFile(const fs::path& relative) {
   if (fs::exists(relative)) return relative;
+  // Installed (cmake --install, the .deb): <prefix>/bin/rstep, data/X in <prefix>/share/rstep/X.
+  std::error_code error;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+  if (!error && !relative.empty() && *relative.begin() == "data") {
+    const fs::path installed =
+        exe.parent_path().parent_path() / "share/rstep" / relative.lexically_relative("data");
+    if (fs::exists(installed, error)) return installed;
+  }
   return fs::path(RSTEP_SOURCE_DIR) / relative;
 }
 

@@ -93,7 +93,8 @@ Expected<experiments::LipmExampleResult> runLipmExampleWith(const std::string& z
 std::string describeOutputs(const experiments::LipmOutputs& outputs);
 
 /// A file shipped with rstep (e.g. "data/engine/lipm_noise.yaml"): relative to the current
-/// directory, else the source tree's.
+/// directory, else the installed one (<prefix>/share/rstep/engine/lipm_noise.yaml beside
+/// <prefix>/bin/rstep), else the source tree's.
 std::filesystem::path shippedFile(const std::filesystem::path& relative);
 /// The robot description shipped with rstep: ./data/robots/nao_v5.yaml, else the source tree's.
 std::filesystem::path defaultRobotFile();
