@@ -44,7 +44,7 @@ endif()
 
 # Shared libraries (-DBUILD_SHARED_LIBS=ON; default: static): the installed program finds them
 # in ../lib beside it.
-if(NOT DEFINED CMAKE_INSTALL_RPATH)
+if(BUILD_SHARED_LIBS AND NOT DEFINED CMAKE_INSTALL_RPATH)
   set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endif()
 
@@ -98,8 +98,10 @@ if(RSTEP_BUILD_BENCHMARKS)
 endif()
 
 # The README's library example, built so that it always compiles.
-add_executable(rstep_example_minimal examples/minimal.cpp)
-target_link_libraries(rstep_example_minimal PRIVATE rstep::core)
+if(PROJECT_IS_TOP_LEVEL)
+  add_executable(rstep_example_minimal examples/minimal.cpp)
+  target_link_libraries(rstep_example_minimal PRIVATE rstep::core)
+endif()
 
 # cmake --install, the CMake package rstep::*, rstep.pc (cmake/Install.cmake); cpack -G DEB
 # (cmake/Packaging.cmake). docs/install.md.

@@ -61,3 +61,18 @@ foreach(part mpc mujoco mujoco_experiments mpi)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The package: the build tree installed into a temporary prefix, tests/consumer built against it
+# with find_package(rstep) and run, and the installed rstep walking from another directory.
+if(RSTEP_INSTALL AND TARGET rstep)
+  set(consumer_flags)
+  if(RSTEP_SANITIZE)  # the installed static libraries need the sanitizers' runtime
+    set(consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+  endif()
+  add_test(NAME PackageConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                   "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_FLAGS=${consumer_flags}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
+  set_tests_properties(PackageConsumer PROPERTIES LABELS "package;cli" TIMEOUT 300)
+endif()
