@@ -3,6 +3,7 @@
 add_library(rstep_mpc
   src/qp_solver.cpp
   src/herdt_mpc.cpp
+  src/riccati_ipm.cpp
 )
 add_library(rstep::mpc ALIAS rstep_mpc)
 target_include_directories(rstep_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,3 +9,14 @@ if(TARGET rstep_mpc)
                                         --benchmark_filter=fine:0)
   endif()
 endif()
+
+# rstep_bench_mpc_100hz: the dense and the structured MPC solve on the same instances, per solve
+# (median, p99, ratio; docs/mpc.md, "The structured solver").
+if(TARGET rstep_mpc)
+  add_executable(rstep_bench_mpc_100hz bench_mpc_100hz.cpp)
+  target_link_libraries(rstep_bench_mpc_100hz PRIVATE rstep::mpc)
+  target_compile_options(rstep_bench_mpc_100hz PRIVATE ${RSTEP_WARNINGS})
+  if(RSTEP_BUILD_TESTS)
+    add_test(NAME BenchMpc100HzSmoke COMMAND rstep_bench_mpc_100hz --rounds 1 --solves 20)
+  endif()
+endif()

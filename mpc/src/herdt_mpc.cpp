@@ -32,6 +32,10 @@ const char* toString(SizePolicy policy) noexcept {
   return policy == SizePolicy::kFixed ? "fixed" : "varying";
 }
 
+const char* toString(MpcSolver solver) noexcept {
+  return solver == MpcSolver::kDense ? "dense" : "riccati";
+}
+
 std::optional<Error> validate(const MpcParameters& p) {
   if (!finitePositive(p.g)) return refuse("g", p.g, "must be finite and > 0 (m/s^2)");
   if (!finitePositive(p.com_height)) {
@@ -113,6 +117,15 @@ std::optional<Error> validate(const MpcParameters& p) {
   if (!finitePositive(p.qp.feasibility_tolerance)) {
     return refuse("qp.feasibility_tolerance", p.qp.feasibility_tolerance, "must be finite and > 0");
   }
+  if (p.ipm.max_iterations < 1) {
+    return refuse("ipm.max_iterations", p.ipm.max_iterations, "must be >= 1");
+  }
+  const std::pair<const char*, double> ipm[] = {{"ipm.complementarity", p.ipm.complementarity},
+                                                {"ipm.primal", p.ipm.primal},
+                                                {"ipm.dual", p.ipm.dual}};
+  for (const auto& [name, value] : ipm) {
+    if (!finitePositive(value)) return refuse(name, value, "must be finite and > 0");
+  }
   return std::nullopt;
 }
 
@@ -147,7 +160,8 @@ Expected<HerdtMpc> HerdtMpc::create(const MpcParameters& parameters) {
   return HerdtMpc(parameters);
 }
 
-HerdtMpc::HerdtMpc(const MpcParameters& parameters) : p_(parameters), solver_(parameters.qp) {
+HerdtMpc::HerdtMpc(const MpcParameters& parameters)
+    : p_(parameters), solver_(parameters.qp), ipm_(parameters.ipm) {
   const int n = p_.horizon;
   pm_ = predictionMatrices(n, p_.sampling_period, p_.com_height / p_.g);
   quu_ = p_.alpha * pm_.pvu.transpose() * pm_.pvu + p_.beta * pm_.pzu.transpose() * pm_.pzu;
@@ -169,6 +183,8 @@ HerdtMpc::HerdtMpc(const MpcParameters& parameters) : p_(parameters), solver_(pa
   const int rows = 4 * n + edges_ * feet;
   qp_.reserve(vars, 2 * feet, rows);
   solver_.reserve(vars, 2 * feet, rows);
+  stage_.reserve(n);
+  ipm_.reserve(n);
   row_keys_.assign(static_cast<std::size_t>(rows), 0);
   active_keys_.assign(static_cast<std::size_t>(rows), 0);
   guess_.assign(static_cast<std::size_t>(rows), 0);
@@ -191,6 +207,7 @@ void HerdtMpc::reset() noexcept {
   started_ = false;
   known_.fill(false);
   planned_.fill(false);
+  feet_.fill(Eigen::Vector2d::Zero());  // the ring's unknown entries are never read but copied
   initial_left_ = {0.0, p_.lateral_distance};
   initial_right_ = {0.0, -p_.lateral_distance};
   feet_[0] = 0.5 * (initial_left_ + initial_right_);
@@ -246,8 +263,17 @@ Eigen::Vector2d HerdtMpc::jerkAt(double time) const noexcept {
   return {plan_u_x_(i), plan_u_y_(i)};
 }
 
-void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
-                     const Eigen::Vector2d& vref) noexcept {
+int HerdtMpc::variableOf(int phase) const noexcept {
+  if (phase <= phase_) return -1;
+  if (p_.size_policy != SizePolicy::kFixed && known_[slot(phase)]) return -1;
+  return phase - first_var_phase_;
+}
+
+Eigen::Vector2d HerdtMpc::reachCentre(int phase) const noexcept {
+  return {reach_centre_.x(), (isLeft(phase) ? 1.0 : -1.0) * reach_centre_.y()};
+}
+
+void HerdtMpc::layout(double time) noexcept {
   const int n = p_.horizon;
   const double t_s = p_.sampling_period;
   const double m = p_.zmp_margin;
@@ -276,21 +302,10 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
     while (first_var_phase_ <= last_phase && known_[slot(first_var_phase_)]) ++first_var_phase_;
     nf_ = std::max(0, last_phase - first_var_phase_ + 1);
   }
-  const int na = n + nf_;  // variables per axis
-  int me = 0;
+  equalities_ = 0;
   if (fixed) {
-    for (int j = 0; j < nf_; ++j) me += known_[slot(first_var_phase_ + j)] ? 2 : 0;
+    for (int j = 0; j < nf_; ++j) equalities_ += known_[slot(first_var_phase_ + j)] ? 2 : 0;
   }
-  const int mi = 4 * n + edges_ * nf_;
-  qp_.setSize(2 * na, me, mi);
-  qp_.setZero();
-
-  // A step's support foot: its variable (>= 0), or -1 when known.
-  auto variableOf = [&](int phase) {
-    if (phase <= phase_) return -1;
-    if (!fixed && known_[slot(phase)]) return -1;
-    return phase - first_var_phase_;
-  };
   // Per sample: the ZMP region is the support rectangle centred at sum_w w F (new foot weight
   // lambda, previous foot 1 - lambda): the known part zc_, the variable part (var_, weight_).
   for (int i = 0; i < n; ++i) {
@@ -324,17 +339,33 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
     zmp_lo_.row(i) << off.x_min + m, off.y_min + m;
     zmp_hi_.row(i) << off.x_max - m, off.y_max - m;
   }
+  reached_.fill(false);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      if (var_(i, k) >= 0 && weight_(i, k) > 0) reached_[var_(i, k)] = true;
+    }
+  }
+}
+
+void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
+                     const Eigen::Vector2d& vref) noexcept {
+  layout(time);
+  const int n = p_.horizon;
+  const double t_s = p_.sampling_period;
+  const int na = n + nf_;  // variables per axis
+  const int me = equalities_;
+  const int mi = 4 * n + edges_ * nf_;
+  qp_.setSize(2 * na, me, mi);
+  qp_.setZero();
 
   // --- Hessian (M4, identical for x and y): [Quu, Quf; Qfu, Qff].
   auto h = qp_.hessian();
   auto hx = h.topLeftCorner(na, na);
   hx.topLeftCorner(n, n) = quu_;
-  std::array<bool, kMaxFeet> reached{};
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < 2; ++k) {
       const int j = var_(i, k);
       if (j < 0) continue;
-      reached[j] = reached[j] || weight_(i, k) > 0;
       hx.block(0, n + j, n, 1) -= p_.beta * weight_(i, k) * pm_.pzu.row(i).transpose();
       for (int k2 = 0; k2 < 2; ++k2) {
         if (var_(i, k2) >= 0)
@@ -348,7 +379,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
   std::array<bool, kMaxFeet> empty{};
   for (int j = 0; j < nf_; ++j) {
     const int ph = first_var_phase_ + j;
-    empty[j] = !reached[j];  // a pinned one too: its equality decides, H stays definite
+    empty[j] = !reached_[j];  // a pinned one too: its equality decides, H stays definite
     if (!empty[j]) continue;
     hx(n + j, n + j) += p_.beta;
     if (variableOf(ph - 1) >= 0) {
@@ -504,6 +535,14 @@ MpcSolveInfo HerdtMpc::solve(double time, const Eigen::Vector3d& state_x,
     known_[slot(next)] = true;
   }
   info.next_frozen = known_[slot(next)];
+  last_time_ = time;
+  last_sx_ = state_x;
+  last_sy_ = state_y;
+  last_vref_ = velocity_ref;
+  if (p_.solver == MpcSolver::kRiccati) {
+    solveStages(time, state_x, state_y, velocity_ref, info);
+    return info;
+  }
 
   build(time, state_x, state_y, velocity_ref);
   const int nv = qp_.variables();
@@ -546,6 +585,110 @@ MpcSolveInfo HerdtMpc::solve(double time, const Eigen::Vector3d& state_x,
     active_keys_[k] = row_keys_[static_cast<std::size_t>(active[k])];
   }
   return info;
+}
+
+void HerdtMpc::buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
+                           const Eigen::Vector2d& vref) noexcept {
+  const int n = p_.horizon;
+  StageProblem& sp = stage_;
+  sp.horizon = n;
+  sp.sampling_period = p_.sampling_period;
+  sp.h_over_g = p_.com_height / p_.g;
+  sp.alpha = p_.alpha;
+  sp.beta = p_.beta;
+  sp.gamma = p_.gamma;
+  sp.velocity_ref = vref;
+  // The foot before the current one (phase 0 has none: its weight is 0 there).
+  sp.x0 << sx, sy, feet_[slot(phase_)], feet_[slot(std::max(phase_ - 1, 0))];
+  sp.edges = edges_;
+  for (int e = 0; e < edges_; ++e) sp.reach[static_cast<std::size_t>(e)] = reach_rows_.row(e);
+  int phase = phase_;
+  Eigen::Vector2d before = feet_[slot(phase_)];
+  for (int i = 0; i < n; ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    const int ph = sample_phase_(i);
+    sp.step[is] = StageStep::kNone;
+    if (ph != phase) {  // a new step starts with sample i: its foot is known or a variable
+      const bool known = known_[slot(ph)];
+      sp.step[is] = known ? StageStep::kKnownFoot : StageStep::kVariableFoot;
+      sp.foot[is] = known || planned_[slot(ph)] ? feet_[slot(ph)] : before + reachCentre(ph);
+      sp.mirror[is] = isLeft(ph) ? 1.0 : -1.0;
+      before = sp.foot[is];
+      phase = ph;
+    }
+    sp.lambda[is] = lambda_(i);
+    sp.lo[is] = zmp_lo_.row(i).transpose();
+    sp.hi[is] = zmp_hi_.row(i).transpose();
+  }
+}
+
+void HerdtMpc::solveStages(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
+                           const Eigen::Vector2d& vref, MpcSolveInfo& info) noexcept {
+  layout(time);
+  buildStages(sx, sy, vref);
+  const RiccatiIpmInfo r = ipm_.solve(stage_);
+  const int n = p_.horizon;
+  info.phase = phase_;
+  info.variables = 2 * (n + nf_);
+  info.equalities = equalities_;
+  info.inequalities = 4 * n + edges_ * nf_;
+  info.variable_feet = nf_;
+  info.qp.status = r.status;
+  info.qp.iterations = r.iterations;
+  info.qp.active = r.active;
+  if (r.status != QpStatus::kOptimal) return;
+  for (int i = 0; i < n; ++i) {
+    const RiccatiIpm::Input& u = ipm_.input(i);
+    plan_u_x_(i) = u(0);
+    plan_u_y_(i) = u(1);
+    if (stage_.step[static_cast<std::size_t>(i)] == StageStep::kVariableFoot) {
+      feet_[slot(sample_phase_(i))] = u.tail<2>();
+      planned_[slot(sample_phase_(i))] = true;
+    }
+  }
+  plan_time_ = time;
+  has_plan_ = true;
+  // The dense objective 1/2 v'Hv + g'v is the stage-wise cost without its constant terms: the
+  // free response's (M4 at U = 0, F = 0) and, for a variable foot that no sample reaches
+  // (kFixed), the constant of beta/2 |F_j - F_prev - o_j|^2, whose optimum F_j = F_prev + o_j
+  // is set here (as the dense solver finds it).
+  double constant = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d& s = axis == 0 ? sx : sy;
+    for (int i = 0; i < n; ++i) {
+      const double v = pm_.pvs.row(i).dot(s) - vref(axis);
+      const double e = pm_.pzs.row(i).dot(s) - zc_(i, axis);
+      constant += 0.5 * (p_.alpha * v * v + p_.beta * e * e);
+    }
+  }
+  for (int j = 0; j < nf_; ++j) {
+    const int ph = first_var_phase_ + j;
+    if (reached_[j] || known_[slot(ph)]) continue;
+    feet_[slot(ph)] = feet_[slot(ph - 1)] + reachCentre(ph);
+    planned_[slot(ph)] = true;
+    const Eigen::Vector2d o =
+        variableOf(ph - 1) >= 0 ? reachCentre(ph) : Eigen::Vector2d(feet_[slot(ph)]);
+    constant += 0.5 * p_.beta * o.squaredNorm();
+  }
+  info.qp.objective = r.cost - constant;
+}
+
+const QpProblem& HerdtMpc::denseProblem() noexcept {
+  build(last_time_, last_sx_, last_sy_, last_vref_);
+  return qp_;
+}
+
+void HerdtMpc::planAsQpVariables(Eigen::VectorXd& v) const {
+  const int n = p_.horizon;
+  const int na = n + nf_;
+  v.resize(2 * na);
+  v.segment(0, n) = plan_u_x_;
+  v.segment(na, n) = plan_u_y_;
+  for (int j = 0; j < nf_; ++j) {
+    const Eigen::Vector2d& f = feet_[slot(first_var_phase_ + j)];
+    v(n + j) = f.x();
+    v(na + n + j) = f.y();
+  }
 }
 
 }  // namespace rstep::mpc

@@ -1,5 +1,5 @@
-// HerdtMpc::solve (fixed size policy, warm and cold) and QpSolver::solve allocate nothing
-// after creation, under a replaced global operator new.
+// HerdtMpc::solve (fixed size policy, warm and cold, dense and Riccati solvers) and
+// QpSolver::solve allocate nothing after creation, under a replaced global operator new.
 #include <gtest/gtest.h>
 
 #include "counting_new.hpp"
@@ -9,8 +9,10 @@ namespace rstep::mpc {
 namespace {
 
 TEST(MpcAllocations, NoneInSolveAfterCreate) {
-  for (const bool fine : {false, true}) {
+  for (const int variant : {0, 1, 2, 3}) {
+    const bool fine = variant % 2 == 1;
     MpcParameters p;
+    if (variant >= 2) p.solver = MpcSolver::kRiccati;
     if (fine) {
       p.sampling_period = 0.02;
       p.horizon = 80;
@@ -29,7 +31,8 @@ TEST(MpcAllocations, NoneInSolveAfterCreate) {
       sx = integrateJerk(sx, jerk.x(), t_s);
       sy = integrateJerk(sy, jerk.y(), t_s);
     }
-    EXPECT_EQ(test::allocationCount() - before, 0) << (fine ? "fine" : "default");
+    EXPECT_EQ(test::allocationCount() - before, 0)
+        << (fine ? "fine " : "default ") << toString(p.solver);
   }
 }
 

@@ -36,8 +36,15 @@
 // horizon reaches, so the size changes at stance changes and when a foot freezes, and (as the
 // qpOASES hot start that the paper used) the warm start is dropped when it does.
 //
+// Solvers (MpcParameters::solver): kDense builds the condensed QP above and solves it with the
+// dual active-set QpSolver; kRiccati builds the same problem stage by stage (riccati_ipm.hpp:
+// the CoM state and the current and previous feet as the state, the jerks and the new feet as
+// inputs) and solves it with the Riccati-recursion interior-point method RiccatiIpm. The
+// optimum is the same (tests/mpc checks it); kRiccati always starts cold (`warm` is ignored)
+// and costs O(N) per iteration instead of the dense O(n^3).
+//
 // Real time: create() sizes everything; solve() allocates nothing, throws nothing and does
-// bounded work (QpSettings::max_iterations).
+// bounded work (QpSettings::max_iterations, RiccatiIpmSettings::max_iterations).
 #pragma once
 
 #include <Eigen/Core>
@@ -48,12 +55,18 @@
 
 #include "rstep/core/expected.hpp"
 #include "rstep/mpc/qp_solver.hpp"
+#include "rstep/mpc/riccati_ipm.hpp"
 
 namespace rstep::mpc {
 
 enum class SizePolicy : std::uint8_t { kFixed, kVarying };
 
 const char* toString(SizePolicy policy) noexcept;
+
+/// Which solver HerdtMpc uses (see the file comment).
+enum class MpcSolver : std::uint8_t { kDense, kRiccati };
+
+const char* toString(MpcSolver solver) noexcept;
 
 /// Sole rectangle around the ankle of the left foot [m]; the right foot is its mirror image.
 struct FootRectangle {
@@ -93,6 +106,8 @@ struct MpcParameters {
   double double_support = 0.1;
   int freeze_samples = 2;  ///< freeze the next foot when it lands within this many samples
   QpSettings qp{};
+  MpcSolver solver = MpcSolver::kDense;
+  RiccatiIpmSettings ipm{};  ///< kRiccati only
 };
 
 /// The first refused parameter as "mpc.<name> = <value>: <allowed>".
@@ -124,6 +139,8 @@ struct SupportRegion {
 
 /// What one solve() did.
 struct MpcSolveInfo {
+  /// kRiccati: status, iterations (IPM iterations), active (rows with slack < multiplier) and
+  /// objective, the dense QP's objective 1/2 v'Hv + g'v at the solution (as for kDense).
   QpInfo qp;
   bool stance_changed = false;  ///< the first solve in a new step
   bool warm = false;            ///< a warm start was passed to the solver
@@ -164,6 +181,15 @@ class HerdtMpc {
   [[nodiscard]] const QpProblem& problem() const noexcept { return qp_; }
   [[nodiscard]] const QpSolver& solver() const noexcept { return solver_; }
   [[nodiscard]] const PredictionMatrices& prediction() const noexcept { return pm_; }
+  /// kRiccati: the stage-wise problem of the last solve and its solver.
+  [[nodiscard]] const StageProblem& stageProblem() const noexcept { return stage_; }
+  [[nodiscard]] const RiccatiIpm& ipm() const noexcept { return ipm_; }
+
+  /// The dense QP of the last solve's instance (built now if the solver is kRiccati), e.g. to
+  /// check the structured solution against the dense solver. Allocation-free.
+  const QpProblem& denseProblem() noexcept;
+  /// The last good plan as the dense QP's variables (Ux, Fx, Uy, Fy) of the last instance.
+  void planAsQpVariables(Eigen::VectorXd& v) const;
 
  private:
   static constexpr int kMaxFeet = 8;
@@ -171,8 +197,15 @@ class HerdtMpc {
   explicit HerdtMpc(const MpcParameters& parameters);
   [[nodiscard]] bool isLeft(int phase) const noexcept { return phase % 2 == 1; }
   [[nodiscard]] Rectangle footRectangle(int phase, const Eigen::Vector2d& ankle) const noexcept;
+  [[nodiscard]] int variableOf(int phase) const noexcept;
+  [[nodiscard]] Eigen::Vector2d reachCentre(int phase) const noexcept;
+  void layout(double time) noexcept;  // the gait over the horizon, for both solvers
   void build(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
              const Eigen::Vector2d& vref) noexcept;
+  void buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
+                   const Eigen::Vector2d& vref) noexcept;
+  void solveStages(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
+                   const Eigen::Vector2d& vref, MpcSolveInfo& info) noexcept;
   void mapWarmStart(double time) noexcept;
 
   MpcParameters p_;
@@ -183,6 +216,8 @@ class HerdtMpc {
   Eigen::Vector2d reach_centre_ = Eigen::Vector2d::Zero();
   QpProblem qp_;
   QpSolver solver_;
+  StageProblem stage_;
+  RiccatiIpm ipm_;
 
   // Gait: known (landed or frozen) and planned ankles of the steps, by phase, in a ring.
   int phase_ = 0;
@@ -200,6 +235,11 @@ class HerdtMpc {
   Eigen::VectorXd lambda_;
   Eigen::Matrix<int, Eigen::Dynamic, 2> var_;
   Eigen::Matrix<double, Eigen::Dynamic, 2> weight_, zc_, zmp_lo_, zmp_hi_;
+  std::array<bool, kMaxFeet> reached_{};  // a sample of the horizon stands on variable foot j
+  int equalities_ = 0;                    // kFixed: 2 per pinned variable foot
+  double last_time_ = 0;                  // the last solve's instance
+  Eigen::Vector3d last_sx_ = Eigen::Vector3d::Zero(), last_sy_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d last_vref_ = Eigen::Vector2d::Zero();
   Eigen::VectorXd e_, w_;  // scratch (N)
   double solve_time_ = 0;
   Eigen::VectorXd plan_u_x_, plan_u_y_;  // the last good jerks
