@@ -36,10 +36,13 @@ cmake_dependent_option(RSTEP_WITH_MPI
   "Build the experiments with MPI (mpirun -np K rstep experiment ...)" ON "RSTEP_BUILD_APP" OFF)
 option(RSTEP_INSTALL "Generate the install rules, the CMake package and the Debian package"
   ${PROJECT_IS_TOP_LEVEL})
+if(NOT RSTEP_BUILD_CONFIG)
+  message(STATUS "rstep: RSTEP_BUILD_CONFIG is OFF, so RSTEP_BUILD_APP is too")
+endif()
 if(NOT RSTEP_BUILD_APP)
-  message(STATUS "rstep: RSTEP_BUILD_APP is OFF (or RSTEP_BUILD_CONFIG is): the program, "
-                 "rstep_sim, rstep_experiments, rstep_mpc and rstep_mujoco are not built, "
-                 "whatever RSTEP_BUILD_MPC, RSTEP_BUILD_MUJOCO and RSTEP_WITH_MPI say")
+  message(STATUS "rstep: RSTEP_BUILD_APP is OFF: the program, rstep_sim, rstep_experiments, "
+                 "rstep_mpc and rstep_mujoco are not built, whatever RSTEP_BUILD_MPC, "
+                 "RSTEP_BUILD_MUJOCO and RSTEP_WITH_MPI say")
 endif()
 
 # Shared libraries (-DBUILD_SHARED_LIBS=ON; default: static): the installed program finds them
