@@ -139,7 +139,7 @@ TEST(RiccatiMpc, MatchesDenseAndIpoptAt100Hz) {
     p.sampling_period = 0.01;
     p.horizon = 160;
     const int solves = test::kSanitized ? 20 : 250;  // 2.5 s: three stance changes
-    const Agreement a = compareAlongWalk(p, solves, test::kSanitized ? 0 : 50, true);
+    const Agreement a = compareAlongWalk(p, solves, test::kSanitized ? 0 : 125, true);
     EXPECT_EQ(a.instances, solves);
     expectAgreement(a, std::string("100 Hz ") + toString(policy));
   }
