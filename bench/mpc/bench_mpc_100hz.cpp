@@ -10,7 +10,9 @@
 // warm-started from the previous active set (as in the walk; its best case), the structured one
 // cold. The same at 10 Hz (T = 0.1 s, N = 16), for the "no slower at 10 Hz" check. Prints, per
 // configuration, the mean, median, p99 (nearest rank) and max wall time of HerdtMpc::solve
-// (build + solve) in microseconds, and the dense / structured ratios of the median and p99.
+// (build + solve) in microseconds, and the dense / structured ratios of the median and p99; and
+// the same of the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), which time slices given to other
+// processes during a solve do not inflate (on a shared machine they dominate the wall p99).
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -18,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -63,6 +66,12 @@ std::vector<Instance> record(bool fine, int solves) {
   return r;
 }
 
+double cpuNowUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
 struct Stats {
   double mean = 0, median = 0, p99 = 0, max = 0;
   int failed = 0;
@@ -89,6 +98,8 @@ void run(bool fine, int rounds, int solves) {
   HerdtMpc riccati = HerdtMpc::create(parameters(fine, MpcSolver::kRiccati)).value();
   std::vector<double> t_dense;
   std::vector<double> t_riccati;
+  std::vector<double> c_dense;
+  std::vector<double> c_riccati;
   int failed_dense = 0;
   int failed_riccati = 0;
   double it_dense = 0;
@@ -98,16 +109,20 @@ void run(bool fine, int rounds, int solves) {
     dense.reset();
     riccati.reset();
     for (const Instance& in : walk) {
+      double cpu = cpuNowUs();
       auto start = std::chrono::steady_clock::now();
       const auto a = dense.solve(in.time, in.sx, in.sy, vref, true);
       t_dense.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
               .count());
+      c_dense.push_back(cpuNowUs() - cpu);
+      cpu = cpuNowUs();
       start = std::chrono::steady_clock::now();
       const auto b = riccati.solve(in.time, in.sx, in.sy, vref, true);
       t_riccati.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
               .count());
+      c_riccati.push_back(cpuNowUs() - cpu);
       failed_dense += a.qp.status == rstep::mpc::QpStatus::kOptimal ? 0 : 1;
       failed_riccati += b.qp.status == rstep::mpc::QpStatus::kOptimal ? 0 : 1;
       it_dense += a.qp.iterations;
@@ -116,18 +131,21 @@ void run(bool fine, int rounds, int solves) {
   }
   const Stats d = stats(t_dense, failed_dense, it_dense);
   const Stats s = stats(t_riccati, failed_riccati, it_riccati);
+  const Stats cd = stats(c_dense, failed_dense, it_dense);
+  const Stats cs = stats(c_riccati, failed_riccati, it_riccati);
   const MpcParameters p = parameters(fine, MpcSolver::kDense);
   std::printf("%s (T = %g s, N = %d): %d solves x %d rounds\n", fine ? "100 Hz" : "10 Hz",
               p.sampling_period, p.horizon, solves, rounds);
   std::printf("  %-22s %10s %10s %10s %10s %8s %8s\n", "solver", "mean_us", "median_us", "p99_us",
               "max_us", "iters", "failed");
-  for (const auto& [name, st] : {std::pair<const char*, const Stats&>{"dense (warm)", d},
-                                 std::pair<const char*, const Stats&>{"riccati_ipm (cold)", s}}) {
+  using Row = std::pair<const char*, const Stats&>;
+  for (const auto& [name, st] : {Row{"dense (warm)", d}, Row{"riccati_ipm (cold)", s},
+                                 Row{"dense, CPU time", cd}, Row{"riccati_ipm, CPU time", cs}}) {
     std::printf("  %-22s %10.1f %10.1f %10.1f %10.1f %8.1f %8d\n", name, st.mean, st.median, st.p99,
                 st.max, st.iterations, st.failed);
   }
-  std::printf("  ratio dense / riccati: median %.2f, p99 %.2f\n", d.median / s.median,
-              d.p99 / s.p99);
+  std::printf("  ratio dense / riccati: median %.2f, p99 %.2f (CPU time: %.2f, %.2f)\n",
+              d.median / s.median, d.p99 / s.p99, cd.median / cs.median, cd.p99 / cs.p99);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rstep::mpc {
 
@@ -370,21 +371,24 @@ bool RiccatiIpm::factorStage(const StageProblem& p, int k, const Mat10& next, Ma
   pk += sbar.transpose().lazyProduct(gain);
   addStateHessian(p, k - 1, zmp_[ks - 1].s, zmp_[ks - 1].l, pk);
   if constexpr (NU == 4) pk.block<2, 2>(kF, kF) += reach_h;
-  pk = 0.5 * (pk + pk.transpose()).eval();
+  for (int i = 0; i < kNx; ++i) {  // keep P symmetric against round-off
+    for (int j = i + 1; j < kNx; ++j) pk(i, j) = pk(j, i) = 0.5 * (pk(i, j) + pk(j, i));
+  }
   return std::isfinite(pk(0, 0));
 }
 
 bool RiccatiIpm::factor(const StageProblem& p) noexcept {
-  Mat10 next = Mat10::Zero();
+  std::array<Mat10, 2> buffer;  // P_{k+1} and P_k, alternating
+  buffer[0].setZero();
   addStateHessian(p, n_ - 1, zmp_[static_cast<std::size_t>(n_ - 1)].s,
-                  zmp_[static_cast<std::size_t>(n_ - 1)].l, next);
-  Mat10 here;
+                  zmp_[static_cast<std::size_t>(n_ - 1)].l, buffer[0]);
   for (int k = n_ - 1; k >= 0; --k) {
+    const Mat10& next = buffer[static_cast<std::size_t>(k % 2 == n_ % 2 ? 1 : 0)];
+    Mat10* here = k > 0 ? &buffer[static_cast<std::size_t>(k % 2 == n_ % 2 ? 0 : 1)] : nullptr;
     const bool ok = variable(p.step[static_cast<std::size_t>(k)])
-                        ? factorStage<4>(p, k, next, k > 0 ? &here : nullptr)
-                        : factorStage<2>(p, k, next, k > 0 ? &here : nullptr);
+                        ? factorStage<4>(p, k, next, here)
+                        : factorStage<2>(p, k, next, here);
     if (!ok) return false;
-    next = here;
   }
   return true;
 }
@@ -510,12 +514,14 @@ RiccatiIpmInfo RiccatiIpm::solve(const StageProblem& p) noexcept {
       }
     });
     const double mu = gap / std::max(rows_, 1);
-    const double dual = dualResidual(p);
+    // The dual residual (a backward pass) only when the others are small enough to stop.
+    const bool near = mu <= settings_.complementarity && primal <= settings_.primal;
+    const double dual = near ? dualResidual(p) : std::numeric_limits<double>::infinity();
     info.iterations = it;
     info.complementarity = mu;
     info.primal_residual = primal;
     info.dual_residual = dual;
-    if (!std::isfinite(mu + primal + dual)) {
+    if (!std::isfinite(mu + primal)) {
       info.status = QpStatus::kNotConvex;
       break;
     }

@@ -109,6 +109,7 @@ struct MpcConfiguration {
   double shadow_period;  // > 0: time the shadow MPC (resolve)
   SizePolicy policy;
   bool warm;
+  MpcSolver solver = MpcSolver::kDense;
 };
 
 Expected<TimingSeries> mpcSeries(const TimingOptions& o, const MpcConfiguration& c) {
@@ -116,6 +117,7 @@ Expected<TimingSeries> mpcSeries(const TimingOptions& o, const MpcConfiguration&
   w.mpc.sampling_period = c.sampling_period;
   w.mpc.horizon = c.horizon;
   w.mpc.size_policy = c.policy;
+  w.mpc.solver = c.solver;
   w.solve_period = c.solve_period;
   w.shadow_solve_period = c.shadow_period;
   w.warm_start = c.warm;
@@ -229,6 +231,10 @@ Expected<TimingResult> runTimingExperiment(const TimingOptions& o) {
                                 0.1, 16, 0.1, 0.01, policy, true});
     }
   }
+  configurations.push_back({"mpc_100hz_structured",
+                            "T = 0.01 s, N = 160, every 0.01 s, fixed size, Riccati interior point "
+                            "(cold)",
+                            0.01, 160, 0.01, 0.0, SizePolicy::kFixed, false, MpcSolver::kRiccati});
   for (const MpcConfiguration& c : configurations) {
     auto s = mpcSeries(o, c);
     if (!s) return s.error();
@@ -325,7 +331,7 @@ Expected<TimingOutputs> writeTimingOutputs(const TimingResult& result,
   }
   if (auto e = plot("fig8_mpc", "MPC solve (build + QP) per solve (cf. paper Fig. 8)",
                     {"mpc_10hz_fixed", "mpc_10hz_varying", "mpc_100hz_fixed", "mpc_100hz_varying",
-                     "mpc_100hz_fixed_cold", "mpc_100hz_varying_cold"})) {
+                     "mpc_100hz_fixed_cold", "mpc_100hz_varying_cold", "mpc_100hz_structured"})) {
     return *e;
   }
 

@@ -1,4 +1,5 @@
-// The timing experiment's statistics and its timing.json (no timing is asserted).
+// The timing experiment's statistics, its timing.json and its structured 100 Hz configuration
+// (no timing is asserted).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,6 +48,25 @@ TEST(TimingJson, MapsEveryConfigurationToItsStatistics) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
   EXPECT_NE(timingTable(r).find("| mpc_10hz_fixed |"), std::string::npos);
+}
+
+TEST(TimingExperiment, RunsTheStructured100HzMpc) {
+  TimingOptions o;
+  o.duration = 1.0;  // past the first stance change
+  o.cold = false;
+  o.resolve = false;
+  const auto r = runTimingExperiment(o);
+  ASSERT_TRUE(r.hasValue()) << r.error().message();
+  const TimingSeries* structured = nullptr;
+  for (const TimingSeries& s : r->series) {
+    if (s.name == "mpc_100hz_structured") structured = &s;
+  }
+  ASSERT_NE(structured, nullptr);
+  EXPECT_FALSE(structured->fell);
+  EXPECT_EQ(structured->failed_solves, 0);
+  EXPECT_EQ(structured->stats.samples, 100);
+  EXPECT_EQ(structured->variables, 324);
+  EXPECT_NE(timingJson(*r).find("\"mpc_100hz_structured\""), std::string::npos);
 }
 
 }  // namespace

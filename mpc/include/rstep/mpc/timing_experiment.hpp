@@ -8,6 +8,8 @@
 //   preview_engine           WalkingEngine::step, every 10 ms frame
 //   mpc_10hz_<p>[_cold]      T = 0.1 s, N = 16, solved every 0.1 s (Herdt's setting)
 //   mpc_100hz_<p>[_cold]     T = 0.01 s, N = 160 (the same 1.6 s horizon), solved every 10 ms
+//   mpc_100hz_structured     the same, kFixed, solved by the Riccati interior-point method
+//                            (MpcSolver::kRiccati, riccati_ipm.hpp)
 //   mpc_100hz_resolve_<p>    the T = 0.1 s problem re-solved every 10 ms (shadow MPC: timed on
 //                            the 10 Hz walk's states, not applied; see MpcWalkOptions)
 // with <p> = fixed | varying (SizePolicy). Times are wall-clock (std::chrono::steady_clock) of
