@@ -6,7 +6,7 @@
 
 #include "rstep/config/engine_loader.hpp"
 #include "rstep/config/robot_loader.hpp"
-#include "rstep/core/walking_engine.hpp"
+#include "rstep/core/engine/walking_engine.hpp"
 
 int main() {
   const std::filesystem::path data = RSTEP_DATA_DIR;

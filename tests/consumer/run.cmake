@@ -34,7 +34,7 @@ file(MAKE_DIRECTORY ${WORK_DIR}/elsewhere)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 foreach(file bin/rstep lib/cmake/rstep/rstepConfig.cmake lib/cmake/rstep/rstepConfigVersion.cmake
         lib/pkgconfig/rstep.pc share/rstep/robots/nao_v5.yaml share/rstep/engine/default.yaml
-        share/doc/rstep/README.md include/rstep/core/walking_engine.hpp)
+        share/doc/rstep/README.md include/rstep/core/engine/walking_engine.hpp)
   if(NOT EXISTS ${prefix}/${file})
     message(FATAL_ERROR "not installed: ${prefix}/${file}")
   endif()
