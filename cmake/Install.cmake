@@ -8,12 +8,6 @@ set(RSTEP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rstep)
 # 0.y releases may break the ABI in every minor version.
 set(RSTEP_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
-# rstep_mpc's folder does not yet say where its headers are installed.
-if(TARGET rstep_mpc)
-  set_target_properties(rstep_mpc PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
-    "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/mpc/include>;$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-endif()
-
 # component  target  the folder whose include/ tree it installs (or -)
 set(_rstep_components
   core rstep_core core/include
