@@ -1,4 +1,4 @@
-// Benchmarks of rstep's per-frame control path and of its initialisation (issue 2, item 8).
+// Benchmarks of rstep's per-frame control path and of its initialisation.
 // docs/performance.md has the figures, the commands and how to reduce timing noise.
 //
 //   BM_ComputeGains/N            computePreviewGains: two DAREs, Gd_1..N, Ge(2..N+1). Target

@@ -1,4 +1,4 @@
-// One whole walking-engine frame (issue 3 item 13): WalkRequest and SensorFrame in, 26 joint
+// One whole walking-engine frame: WalkRequest and SensorFrame in, 26 joint
 // angles out: pattern generator, ZMP generator, sensor processing, controller and observer,
 // Algorithm 1 with kinematic and IK vetoes, swing leg, orientation controller, coordinate
 // conversion (com_iterations passes of leg IK + whole-body CoM), arms.

@@ -1,5 +1,5 @@
 // A 3D-LIPM plant to close the walking engine's loop without a rigid-body simulator
-// (issue 3 item 10; docs/plant.md states the model, the pushes, the noise and the fall
+// (docs/plant.md states the model, the pushes, the noise and the fall
 // criterion).
 //
 // Model, per horizontal axis (x, y independent), with the ZMP p commanded by the engine (or

@@ -1,5 +1,4 @@
-// Sensors in, measured state out (issue 3 item 8; paper Fig. 1 and section II-B; algorithm.md
-// sections 3 and 8).
+// Sensors in, measured state out (paper Fig. 1 and section II-B; docs/sensors.md).
 //
 // Per frame, SensorProcessor::process takes the robot's SensorFrame and what the engine
 // commanded (SensorContext: foot poses, which feet should carry weight, the target CoM and the
@@ -24,21 +23,13 @@
 //       zmp = p_expected[k] + (cop(feet[k-d]) - p_expected[k-d])
 //   Until d frames exist, the oldest stored frame is used (flag kHistoryShort).
 //
-// Checks and fallbacks (documented in docs/sensors.md; flags in MeasuredState::flags):
-// | input | invalid when | fallback |
-// |---|---|---|
-// | joint angle | not finite or |q| > max_joint_angle | that joint's last valid value (0 at first)
-// | | body angles | not finite or |angle| > max_body_angle | last valid (0, 0 at first) for up to
-// max_hold_frames frames; then no CoM | | gyroscope | not finite or |w_i| > max_angular_velocity |
-// last valid (0 at first) | | accelerometer | not finite or |a_i| > max_acceleration | last valid
-// ((0, 0, g) at first) | | FSRs of a foot | any one not finite, < 0 or > max_fsr_force | the foot
-// is left out of the CoP | | a loaded foot reads < min_foot_load | (sensor fault or lifted foot) |
-// left out; ZMP from the other foot (kZmpPartial) or none (kNoZmp) | | timestamp | not finite or
-// not increasing | previous + control_period | | context (engine's own values) | not finite | no
-// CoM and no ZMP this frame, history unchanged | A missing channel means: the observer runs open
-// loop on it (axisMeasurement() substitutes the observer's own estimate, so the innovation of that
-// channel is 0). Nothing non-finite ever leaves process(). process() is noexcept, allocation-free
-// and O(delay + joints).
+// Checks and fallbacks, per input (joint angles, body angles, gyroscope, accelerometer, each
+// foot's FSRs, a loaded foot reading no load, the timestamp, the engine's own context): an
+// invalid value is replaced by the last valid one, or its channel is dropped for the frame;
+// docs/sensors.md has the table, MeasuredState::flags says what happened. A missing channel
+// means the observer runs open loop on it (axisMeasurement() substitutes the observer's own
+// estimate, so that channel's innovation is 0). Nothing non-finite ever leaves process();
+// process() is noexcept, allocation-free and O(delay + joints).
 #pragma once
 
 #include <Eigen/Core>
