@@ -1,4 +1,4 @@
-# The MPC baseline and its QP solver (issue 5). The cross-check needs Ipopt (pkg-config ipopt,
+# The MPC baseline and its QP solvers. The cross-check needs Ipopt (pkg-config ipopt,
 # Debian coinor-libipopt-dev).
 if(TARGET rstep_mpc)
   find_package(PkgConfig REQUIRED)
