@@ -21,24 +21,14 @@ Command addConfigCommand(CLI::App& parent) {
   auto markdown = std::make_shared<bool>(false);
   auto check = std::make_shared<std::string>();
   auto print = std::make_shared<std::string>();
-  auto* o_defaults =
-      app->add_flag("--defaults", *defaults, "print every parameter's library default as YAML");
-  auto* o_check = app->add_option("--check", *check,
-                                  "check an engine parameter file: 'ok' or the refused key, its "
-                                  "value, line and allowed range (exit code 2)");
-  auto* o_print = app->add_option(
-      "--print", *print, "print the parameters a file gives (its values, the rest defaults)");
-  auto* o_markdown =
-      app->add_flag("--markdown", *markdown, "print the parameter tables of docs/parameters.md");
-  o_defaults->excludes(o_check)->excludes(o_print)->excludes(o_markdown);
-  o_check->excludes(o_print)->excludes(o_markdown);
-  o_print->excludes(o_markdown);
-  app->callback([app, defaults, markdown, check, print] {
-    if (!*defaults && !*markdown && check->empty() && print->empty()) {
-      throw CLI::RequiredError("one of --defaults, --check, --print, --markdown");
-    }
-    (void)app;
-  });
+  app->add_flag("--defaults", *defaults, "print every parameter's library default as YAML");
+  app->add_option("--check", *check,
+                  "check an engine parameter file: 'ok' or the refused key, its "
+                  "value, line and allowed range (exit code 2)");
+  app->add_option("--print", *print,
+                  "print the parameters a file gives (its values, the rest defaults)");
+  app->add_flag("--markdown", *markdown, "print the parameter tables of docs/parameters.md");
+  app->require_option(1);  // exactly one of them
   return {app, [app, defaults, markdown, check, print]() -> int {
             if (*defaults) {
               std::fputs(config::engineParametersYaml(EngineParameters{}).c_str(), stdout);

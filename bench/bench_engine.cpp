@@ -77,22 +77,24 @@ double percentile(std::vector<double>& v, double q) {
   return v[i];
 }
 
-void timeFrames(benchmark::State& state, const rstep::EngineParameters& parameters) {
+/// Replays the recording into a fresh engine, pass after pass while the benchmark runs;
+/// frame(engine, request, sensors) runs one frame (the reset between passes is not timed).
+/// False (and the benchmark skipped) if the robot or the engine could not be made.
+template <class Frame>
+bool replay(benchmark::State& state, const rstep::EngineParameters& parameters, bool stage_timing,
+            Frame&& frame) {
   const Recording* r = recording();
   if (r == nullptr) {
     state.SkipWithError("data/robots/nao_v5.yaml not loadable");
-    return;
+    return false;
   }
   auto engine = rstep::WalkingEngine::create(*robot(), parameters);
   if (!engine) {
     state.SkipWithError("engine");
-    return;
+    return false;
   }
-  std::vector<double> ns;
-  ns.reserve(1 << 20);
+  engine->setStageTiming(stage_timing);
   std::size_t i = 0;
-  std::int64_t modifications = 0;
-  std::int64_t fallen = 0;  // frames the fall guard held (0: every frame did the full work)
   for (auto _ : state) {
     if (i == r->requests.size()) {
       state.PauseTiming();
@@ -100,17 +102,32 @@ void timeFrames(benchmark::State& state, const rstep::EngineParameters& paramete
       i = 0;
       state.ResumeTiming();
     }
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(engine->step(r->requests[i], r->sensors[i]));
-    const auto t1 = Clock::now();
-    modifications += engine->signals().modification_count;
-    if ((engine->signals().flags & rstep::kEngineFallen) != 0) ++fallen;
-    if (ns.size() < ns.capacity()) {
-      ns.push_back(static_cast<double>(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()));
-    }
+    frame(*engine, r->requests[i], r->sensors[i]);
     ++i;
   }
+  return true;
+}
+
+void timeFrames(benchmark::State& state, const rstep::EngineParameters& parameters) {
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  std::int64_t modifications = 0;
+  std::int64_t fallen = 0;  // frames the fall guard held (0: every frame did the full work)
+  const bool ran =
+      replay(state, parameters, false,
+             [&](rstep::WalkingEngine& engine, const rstep::WalkRequest& request,
+                 const rstep::SensorFrame& sensors) {
+               const auto t0 = Clock::now();
+               benchmark::DoNotOptimize(engine.step(request, sensors));
+               const auto t1 = Clock::now();
+               modifications += engine.signals().modification_count;
+               if ((engine.signals().flags & rstep::kEngineFallen) != 0) ++fallen;
+               if (ns.size() < ns.capacity()) {
+                 ns.push_back(static_cast<double>(
+                     std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()));
+               }
+             });
+  if (!ran || ns.empty()) return;
   state.counters["frame_med_us"] = percentile(ns, 0.5) * 1e-3;
   state.counters["frame_p99_us"] = percentile(ns, 0.99) * 1e-3;
   state.counters["frame_max_us"] = *std::max_element(ns.begin(), ns.end()) * 1e-3;
@@ -151,34 +168,20 @@ BENCHMARK(BM_EngineFrameMujocoParameters);
 // 99th percentile over all frames (counters <stage>_med_us, <stage>_p99_us). The clock reads
 // themselves add about 10 x 20 ns to the frame.
 void BM_EngineFrameStages(benchmark::State& state) {
-  const Recording* r = recording();
-  if (r == nullptr) {
-    state.SkipWithError("data/robots/nao_v5.yaml not loadable");
-    return;
-  }
-  auto engine = rstep::WalkingEngine::create(*robot(), engineParameters());
-  if (!engine) {
-    state.SkipWithError("engine");
-    return;
-  }
-  engine->setStageTiming(true);
   std::array<std::vector<double>, rstep::kEngineStageCount> ns;
   for (auto& v : ns) v.reserve(1 << 18);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    if (i == r->requests.size()) {
-      state.PauseTiming();
-      engine->reset();
-      i = 0;
-      state.ResumeTiming();
-    }
-    benchmark::DoNotOptimize(engine->step(r->requests[i], r->sensors[i]));
-    const auto& stage = engine->stageNanoseconds();
-    for (std::size_t j = 0; j < stage.size(); ++j) {
-      if (ns[j].size() < ns[j].capacity()) ns[j].push_back(static_cast<double>(stage[j]));
-    }
-    ++i;
-  }
+  const bool ran = replay(state, engineParameters(), true,
+                          [&](rstep::WalkingEngine& engine, const rstep::WalkRequest& request,
+                              const rstep::SensorFrame& sensors) {
+                            benchmark::DoNotOptimize(engine.step(request, sensors));
+                            const auto& stage = engine.stageNanoseconds();
+                            for (std::size_t j = 0; j < stage.size(); ++j) {
+                              if (ns[j].size() < ns[j].capacity()) {
+                                ns[j].push_back(static_cast<double>(stage[j]));
+                              }
+                            }
+                          });
+  if (!ran || ns[0].empty()) return;
   for (std::size_t j = 0; j < ns.size(); ++j) {
     const std::string name(rstep::kEngineStageNames[j]);
     state.counters[name + "_med_us"] = percentile(ns[j], 0.5) * 1e-3;

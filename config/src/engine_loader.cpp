@@ -1,10 +1,5 @@
 #include "rstep/config/engine_loader.hpp"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-
 #include "parameter_visitors.hpp"
 #include "yaml_reader.hpp"
 
@@ -47,19 +42,16 @@ Expected<EngineParameters> parseEngineParameters(std::string_view yaml, std::str
 }
 
 std::string engineParametersYaml(const EngineParameters& parameters) {
-  EngineParameters p = parameters;
-  YamlWriteVisitor writer;
-  visit(p, writer);
   return "# The walking engine's parameters as `rstep config --defaults` (the library defaults)\n"
          "# or `rstep config --print FILE` writes them. Units SI. Every key is optional (an\n"
          "# absent key keeps the library default); an unknown key is refused. docs/parameters.md\n"
          "# gives each one's allowed values.\n" +
-         writer.text();
+         declaredYaml(parameters);
 }
 
 std::string engineParametersMarkdown() {
   EngineParameters p;
-  MarkdownVisitor tables;
+  MarkdownVisitor tables;  // visit() names each part's section itself
   visit(p, tables);
   return tables.text();
 }

@@ -233,7 +233,10 @@ TEST(EngineLoader, NonDefaultValuesOfEveryKindSurviveWritingAndReading) {
 // Every declared key as the file spells it, with a value its range refuses.
 struct RefusedValues {
   struct Case {
-    std::string section, key, value;
+    std::string section;  // the part ("preview")
+    std::string key;      // the key in the file ("ql")
+    std::string value;    // a value outside the declared range
+    std::string refused;  // what the error may name: the key, or a list's entry ("ql[2]")
   };
   template <class F>
   void section(std::string_view key, std::string_view, F&& visit_fields) {
@@ -250,16 +253,16 @@ struct RefusedValues {
   void numbers(const Field& f, Numbers v) {
     std::string list = "[";
     for (int i = 0; i < v.size; ++i) list += i + 1 < v.size ? "0.5, " : outside(f.range, false);
-    add(std::string(f.key) + "[" + std::to_string(v.size - 1) + "]", list + "]", f.key);
+    add(f.key, list + "]", std::string(f.key) + "[" + std::to_string(v.size - 1) + "]");
   }
   void flag(std::string_view key, std::string_view, bool&) { add(key, "maybe"); }
   template <class E, std::size_t N>
   void choice(std::string_view key, std::string_view, E&, const std::array<std::string_view, N>&) {
     add(key, "none_of_them");
   }
-  void add(std::string_view name, const std::string& value, std::string_view key = {}) {
-    cases.push_back(
-        {current, std::string(name), value + "|" + std::string(key.empty() ? name : key)});
+  void add(std::string_view key, const std::string& value, std::string refused = {}) {
+    if (refused.empty()) refused = key;
+    cases.push_back({current, std::string(key), value, refused});
   }
   std::string current;
   std::vector<Case> cases;
@@ -271,15 +274,12 @@ TEST(EngineLoader, EveryDeclaredKeyIsRefusedUnderItsOwnName) {
   visit(p, refused);
   EXPECT_GE(refused.cases.size(), 84u);  // every key of data/engine/default.yaml
   for (const auto& c : refused.cases) {
-    const std::size_t bar = c.value.find('|');
-    const std::string yaml =
-        c.section + ":\n  " + c.value.substr(bar + 1) + ": " + c.value.substr(0, bar) + "\n";
+    const std::string yaml = c.section + ":\n  " + c.key + ": " + c.value + "\n";
     auto result = config::parseEngineParameters(yaml, "test.yaml");
     ASSERT_FALSE(result) << yaml;
     // A list's entry by its index; a matrix's diagonal (preview.ql, ro) by the whole matrix.
     const std::string& named = result.error().parameter;
-    EXPECT_TRUE(named == c.section + "." + c.key ||
-                named == c.section + "." + c.value.substr(bar + 1))
+    EXPECT_TRUE(named == c.section + "." + c.refused || named == c.section + "." + c.key)
         << yaml << result.error().message();
   }
 }

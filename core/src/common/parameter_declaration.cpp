@@ -11,8 +11,7 @@ bool Range::contains(double value) const noexcept {
   return hi_open ? value < hi : value <= hi;
 }
 
-std::string describe(const Range& r, bool integer, bool prefer_note) {
-  if (prefer_note && !r.note.empty()) return std::string(r.note);
+std::string describe(const Range& r, bool integer) {
   const bool has_lo = std::isfinite(r.lo);
   const bool has_hi = std::isfinite(r.hi);
   std::string text;

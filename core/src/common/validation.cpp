@@ -1,41 +1,26 @@
-// The shared parameter checks (validation.hpp).
+// The shared parameter checks (validation.hpp): thin names for the declarations' one check
+// (parameter_declaration.hpp), so that every refusal has the same wording.
 #include "rstep/core/common/validation.hpp"
 
-#include <cmath>
+#include "rstep/core/common/parameter_declaration.hpp"
 
 namespace rstep {
-
-namespace {
-
-Error refused(std::string_view name, double value, std::string_view allowed,
-              std::string_view unit) {
-  std::string text("must be finite and ");  // appended piece by piece (GCC 12 -Wrestrict)
-  text.append(allowed).append(" (").append(unit).append(")");
-  return Error{std::string(name), formatValue(value), text};
-}
-
-}  // namespace
 
 Error valueError(std::string_view name, double value, std::string_view allowed) {
   return Error{std::string(name), formatValue(value), std::string(allowed)};
 }
 
 std::optional<Error> checkPositive(std::string_view name, double value, std::string_view unit) {
-  if (std::isfinite(value) && value > 0) return std::nullopt;
-  return refused(name, value, "> 0", unit);
+  return checkNumber(name, value, Range::positive(), unit);
 }
 
 std::optional<Error> checkNonNegative(std::string_view name, double value, std::string_view unit) {
-  if (std::isfinite(value) && value >= 0) return std::nullopt;
-  return refused(name, value, ">= 0", unit);
+  return checkNumber(name, value, Range::nonNegative(), unit);
 }
 
 std::optional<Error> checkInRange(std::string_view name, double value, double lo, double hi,
                                   std::string_view unit) {
-  if (std::isfinite(value) && value >= lo && value <= hi) return std::nullopt;
-  std::string allowed("in [");
-  allowed.append(formatValue(lo)).append(", ").append(formatValue(hi)).append("]");
-  return refused(name, value, allowed, unit);
+  return checkNumber(name, value, Range::closed(lo, hi), unit);
 }
 
 }  // namespace rstep

@@ -86,8 +86,8 @@ Numbers diagonalOf(Square& m) noexcept {
 }
 
 /// The allowed values in words, as messages and the docs print them: "> 0", "in [0.05, 2]",
-/// "in 1..16" (integers), or the range's note when it has one and `prefer_note`.
-std::string describe(const Range& range, bool integer, bool prefer_note = false);
+/// "in 1..16" (integers); "" for any finite value. The range's note is not included.
+std::string describe(const Range& range, bool integer);
 
 /// "<name> = <value>: must be finite and <range> (<unit>; <note>)" unless the range holds it.
 std::optional<Error> checkNumber(std::string_view name, double value, const Range& range,
