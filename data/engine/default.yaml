@@ -60,9 +60,10 @@ sensors:                        # sensor processing: delay, filters, ranges
   delay_frames: 3               # frames, sensor delay d: the measurements describe frame k-d
   pivot: support_foot           # support_foot | under_com: the point the target CoM is rotated about by the body angles (Fig. 1)
   tilt_source: torso            # torso | support_sole: the tilt of the measured CoM: the IMU's (the paper) or the support sole's (rstep)
+  com_source: tilt              # tilt | kinematics: the measured CoM: the target tilted by the body angles (Fig. 1) or the legs' kinematics (rstep)
   com_filter_time: 0            # s, low-pass time constant of the CoM residual; 0: off (rstep)
   zmp_filter_time: 0            # s, low-pass time constant of the ZMP residual; 0: off (rstep)
-  velocity_filter_time: 0       # s, low-pass time constant of the gyro CoM velocity residual; 0: off (rstep)
+  velocity_filter_time: 0       # s, low-pass time constant of the measured CoM velocity residual; 0: off (rstep)
   control_period: 0.01          # s, timestamp fallback step; equals preview.dt
   max_joint_angle: 3.141592653589793  # rad, a joint angle beyond this is invalid (its last value is used)
   max_body_angle: 1.5707963267948966  # rad, a body angle beyond this is invalid (lying down)

@@ -80,6 +80,7 @@ TEST(EngineLoader, DefaultFileEqualsTheLibraryDefaults) {
   EXPECT_EQ(p.sensors.max_acceleration, d.sensors.max_acceleration);
   EXPECT_EQ(p.sensors.pivot, d.sensors.pivot);
   EXPECT_EQ(p.sensors.tilt_source, d.sensors.tilt_source);
+  EXPECT_EQ(p.sensors.com_source, d.sensors.com_source);
   EXPECT_EQ(p.sensors.com_filter_time, d.sensors.com_filter_time);
   EXPECT_EQ(p.sensors.zmp_filter_time, d.sensors.zmp_filter_time);
   EXPECT_EQ(p.sensors.velocity_filter_time, d.sensors.velocity_filter_time);
@@ -212,6 +213,7 @@ TEST(EngineLoader, NonDefaultValuesOfEveryKindSurviveWritingAndReading) {
   p.walking.step_duration = 0.3;
   p.swing.height_fractions = {0.1, 0.2, 1.0, 0.3, 0.2};
   p.sensors.tilt_source = TiltSource::kSupportSole;
+  p.sensors.com_source = ComSource::kKinematics;
   p.sensors.com_filter_time = 1.0 / 3.0;  // needs every digit
   p.feedback = FeedbackStructure::kVelocity;
   p.com_iterations = 3;
@@ -225,6 +227,7 @@ TEST(EngineLoader, NonDefaultValuesOfEveryKindSurviveWritingAndReading) {
   EXPECT_EQ(read->walking.step_duration, 0.3);
   EXPECT_EQ(read->swing.height_fractions, p.swing.height_fractions);
   EXPECT_EQ(read->sensors.tilt_source, TiltSource::kSupportSole);
+  EXPECT_EQ(read->sensors.com_source, ComSource::kKinematics);
   EXPECT_EQ(read->sensors.com_filter_time, 1.0 / 3.0);
   EXPECT_EQ(read->feedback, FeedbackStructure::kVelocity);
   EXPECT_EQ(read->com_iterations, 3);

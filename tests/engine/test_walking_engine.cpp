@@ -730,6 +730,44 @@ Eigen::Vector2d tiltUsed(TiltSource source, const JointAngles& angles, const Eig
   return engine->signals().body_angle;
 }
 
+TEST(WalkingEngine, TheLegsMeasureTheTargetCoMWhenTheJointsFollowTheCommand) {
+  // sensors.com_source = kinematics with the engine's own command as the measured angles and an
+  // upright torso: the legs' CoM is the target CoM of the frame the command was for (within
+  // the coordinate conversion's accuracy), walking and turning. Joints that yield (knees
+  // bent further than commanded) move the measured CoM; the tilt model cannot see them.
+  EngineParameters parameters;
+  parameters.sensors.delay_frames = 0;
+  parameters.sensors.com_source = ComSource::kKinematics;
+  auto engine = WalkingEngine::create(test::naoV5(), parameters);
+  ASSERT_TRUE(engine.hasValue());
+  SensorFrame frame;
+  JointAngles command = engine->standingPose();
+  Eigen::Vector3d target = engine->signals().com_target;
+  double worst = 0;
+  for (int k = 0; k < 400; ++k) {
+    frame.joint_angles = command;
+    frame.timestamp = 0.01 * k;
+    const Side support = engine->signals().support;
+    for (std::size_t side = 0; side < kSideCount; ++side) {
+      const bool loaded =
+          engine->signals().phase != Phase::kSingleSupport || side == index(support);
+      frame.fsr_force[side].fill(loaded ? 6.5 : 0.0);
+    }
+    const WalkRequest request{0.1, 0.0, k < 200 ? 0.0 : 0.3, true};
+    command = engine->step(request, frame).angles;
+    if (k > 10) worst = std::max(worst, (engine->signals().com_measured - target.head<2>()).norm());
+    target = engine->signals().com_target;
+  }
+  EXPECT_GT(target.norm(), 0.15);  // it walked
+  EXPECT_LT(worst, 2e-3);
+  // Both knees 0.05 rad more bent than commanded: the measured CoM moves.
+  frame.joint_angles = command;
+  for (Joint j : {Joint::kLKneePitch, Joint::kRKneePitch}) frame.joint_angles[index(j)] += 0.05;
+  frame.timestamp += 0.01;
+  engine->step(WalkRequest{}, frame);
+  EXPECT_GT((engine->signals().com_measured - target.head<2>()).norm(), 3e-3);
+}
+
 TEST(WalkingEngine, SupportSoleTiltSeesTheRobotTippingNotTheTorsoBendingOverItsLegs) {
   auto engine = WalkingEngine::create(test::naoV5(), EngineParameters{});
   ASSERT_TRUE(engine.hasValue());

@@ -204,6 +204,60 @@ TEST(SensorProcessing, ComVelocityFromTheGyroAboutTheSupportFoot) {
   EXPECT_TRUE(m.com_velocity_world.allFinite());
 }
 
+TEST(SensorProcessing, ComFromTheLegsIsTheLoadedSoleOfFrameKMinusDPlusTheLegsVector) {
+  // com_source = kinematics: c = f_sole[k-d] + r (LegMeasurement), compared with the target of
+  // k-d and applied to this frame's; the velocity is the rate of that residual, not across a
+  // change of the sole; without a valid leg measurement the tilt model measures.
+  SensorParameters p;
+  p.delay_frames = 1;
+  p.com_source = ComSource::kKinematics;
+  SensorProcessor processor = makeProcessor(p);
+  SensorContext c = standing();
+  c.foot_world = {foot(0.10, 0.05), foot(0.0, -0.05)};
+  c.target_com_world = {0.05, 0.0, 0.26};
+  c.target_com_velocity_world = {0.1, 0.0};
+  LegMeasurement legs;
+  legs.sole = Side::kLeft;
+  legs.com_from_sole_world = {-0.04, -0.04, 0.25};
+  legs.valid = true;
+  SensorFrame f = frameAt(0.0);
+  MeasuredState m;
+  processor.process(f, c, m, &legs);  // the history is short: frame 0 is its own k-d
+  EXPECT_TRUE(m.com_tilted_world.isApprox(Eigen::Vector3d(0.06, 0.01, 0.25), 1e-12));
+  EXPECT_FALSE(m.com_velocity_valid);  // no rate yet
+
+  // Frame 1: the feet and targets have moved on; the sensors describe frame 0.
+  SensorContext c1 = c;
+  c1.foot_world = {foot(0.12, 0.05), foot(0.0, -0.05)};
+  c1.target_com_world = {0.06, 0.0, 0.26};
+  legs.com_from_sole_world = {-0.038, -0.04, 0.25};
+  f = frameAt(0.01);
+  processor.process(f, c1, m, &legs);
+  ASSERT_TRUE(m.com_valid);
+  // Residual against frame 0: (0.10 - 0.038 - 0.05, 0.05 - 0.04 - 0) = (0.012, 0.01).
+  EXPECT_TRUE(m.com_world.isApprox(Eigen::Vector2d(0.06 + 0.012, 0.01), 1e-12));
+  ASSERT_TRUE(m.com_velocity_valid);
+  // Residual rate (0.012 - 0.01) / 0.01 = 0.2 m/s on x, on top of the target velocity.
+  EXPECT_NEAR(m.com_velocity_world.x(), 0.1 + 0.2, 1e-9);
+  EXPECT_NEAR(m.com_velocity_world.y(), 0.0, 1e-9);
+
+  // The weight moves to the right sole: a new residual, but no rate across the change.
+  legs.sole = Side::kRight;
+  legs.com_from_sole_world = {0.07, 0.06, 0.25};
+  processor.process(frameAt(0.02), c1, m, &legs);
+  EXPECT_TRUE(m.com_tilted_world.isApprox(Eigen::Vector3d(0.07, 0.01, 0.25), 1e-12));
+  EXPECT_FALSE(m.com_velocity_valid);
+  EXPECT_EQ(m.com_velocity_world, c1.target_com_velocity_world);
+
+  // No valid leg measurement: Fig. 1's tilt model (zero tilt: the target of k-d).
+  legs.valid = false;
+  processor.process(frameAt(0.03), c1, m, &legs);
+  EXPECT_TRUE(m.com_tilted_world.isApprox(c1.target_com_world, 1e-12));
+  processor.process(frameAt(0.04), c1, m, nullptr);
+  EXPECT_TRUE(m.com_world.isApprox(c1.target_com_world.head<2>(), 1e-12));
+  EXPECT_TRUE(allFinite(m));
+}
+
 TEST(SensorProcessing, ComAboutTheGroundUnderTheCom) {
   SensorParameters p = noDelay();
   p.pivot = ComPivot::kUnderCom;

@@ -188,7 +188,12 @@ struct WalkingEngine::Impl {
                        JointAngles& angles, Eigen::Vector3d& torso_world) noexcept;
   void armAngles(const std::array<Eigen::Isometry3d, kSideCount>& sole_in_torso,
                  JointAngles& angles) const noexcept;
+  [[nodiscard]] Side loadedSole(const SensorFrame& sensor_frame) const noexcept;
   [[nodiscard]] Eigen::Vector2d supportSoleTilt(const SensorFrame& sensor_frame) const noexcept;
+  /// The CoM from the legs' kinematics (sensors.com_source = kinematics); invalid when a joint
+  /// or body angle is not usable (the processor then uses the tilt model).
+  [[nodiscard]] LegMeasurement legMeasurement(const SensorFrame& sensor_frame,
+                                              double heading) const noexcept;
   [[nodiscard]] bool ikVeto(const Footstep& landing, const Footstep& support, int axis,
                             double amount) const noexcept;
   /// e = L (y - Cm xh) of this frame from the CoM and/or the ZMP channel (zero without y).
@@ -420,15 +425,9 @@ void WalkingEngine::Impl::armAngles(const std::array<Eigen::Isometry3d, kSideCou
   }
 }
 
-Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(
-    const SensorFrame& sensor_frame) const noexcept {
+Side WalkingEngine::Impl::loadedSole(const SensorFrame& sensor_frame) const noexcept {
   // The sole that carries more of the weight (FSRs; the planned support foot when neither reads
-  // a valid load), its z axis in the torso's heading frame: Ry(pitch) Rx(roll) R_torso_sole e_z
-  // from the measured leg angles; then the (roll, pitch) that tilt e_z onto it, in the
-  // convention of bodyRotation(). Invalid inputs are passed through for the sensor processor's
-  // checks (body angles) or keep the IMU's angles (joint angles).
-  const Eigen::Vector2d& imu = sensor_frame.body_angle;
-  if (!imu.allFinite()) return imu;
+  // a valid load).
   std::array<double, kSideCount> load{};
   for (std::size_t side = 0; side < kSideCount; ++side) {
     for (double f : sensor_frame.fsr_force[side]) {
@@ -441,6 +440,18 @@ Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(
   }
   Side side = context.loaded[index(Side::kLeft)] ? Side::kLeft : Side::kRight;
   if (load[0] > 0.0 || load[1] > 0.0) side = load[0] >= load[1] ? Side::kLeft : Side::kRight;
+  return side;
+}
+
+Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(
+    const SensorFrame& sensor_frame) const noexcept {
+  // The loaded sole's z axis in the torso's heading frame: Ry(pitch) Rx(roll) R_torso_sole e_z
+  // from the measured leg angles; then the (roll, pitch) that tilt e_z onto it, in the
+  // convention of bodyRotation(). Invalid inputs are passed through for the sensor processor's
+  // checks (body angles) or keep the IMU's angles (joint angles).
+  const Eigen::Vector2d& imu = sensor_frame.body_angle;
+  if (!imu.allFinite()) return imu;
+  const Side side = loadedSole(sensor_frame);
   const LegAngles leg = legAngles(sensor_frame.joint_angles, side);
   for (double q : leg) {
     if (!std::isfinite(q)) return imu;
@@ -448,6 +459,30 @@ Eigen::Vector2d WalkingEngine::Impl::supportSoleTilt(
   const Eigen::Vector3d z =
       bodyRotation(imu) * kinematics.soleInTorso(side, leg).linear() * Eigen::Vector3d::UnitZ();
   return tiltOf(z);  // in the heading frame
+}
+
+LegMeasurement WalkingEngine::Impl::legMeasurement(const SensorFrame& sensor_frame,
+                                                   double heading) const noexcept {
+  // The whole-body CoM of the measured angles relative to the loaded sole, in the torso frame,
+  // turned into world axes by the IMU's tilt and the torso's heading: Rz(heading) R(phi).
+  LegMeasurement legs;
+  const Eigen::Vector2d& imu = sensor_frame.body_angle;
+  const double limit = parameters.sensors.max_joint_angle;
+  for (double q : sensor_frame.joint_angles) {
+    if (!std::isfinite(q) || std::abs(q) > limit) return legs;
+  }
+  if (!imu.allFinite() || imu.cwiseAbs().maxCoeff() > parameters.sensors.max_body_angle) {
+    return legs;
+  }
+  legs.sole = loadedSole(sensor_frame);
+  const Eigen::Vector3d com_from_sole =
+      kinematics.comInTorso(sensor_frame.joint_angles) -
+      kinematics.soleInTorso(legs.sole, legAngles(sensor_frame.joint_angles, legs.sole))
+          .translation();
+  legs.com_from_sole_world =
+      Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * (bodyRotation(imu) * com_from_sole);
+  legs.valid = legs.com_from_sole_world.allFinite();
+  return legs;
 }
 
 bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& support, int axis,
@@ -696,7 +731,12 @@ void WalkingEngine::Impl::measure(const SensorFrame& sensor_frame, FrameScratch&
     tilted.body_angle = tiltInWorld(tilted.body_angle, heading);
     tilted.gyro_torso.head<2>() =
         Eigen::Rotation2Dd(heading) * sensor_frame.gyro_torso.head<2>().eval();
-    sensors.process(tilted, context, measured);
+    if (p.sensors.com_source == ComSource::kKinematics) {
+      const LegMeasurement legs = legMeasurement(sensor_frame, heading);
+      sensors.process(tilted, context, measured, &legs);
+    } else {
+      sensors.process(tilted, context, measured);
+    }
   }
   // A CoP without a foot that should carry weight is biased towards the other foot: the
   // observer is better off without it (open loop on the ZMP channel this frame).

@@ -74,6 +74,9 @@ void SensorProcessor::reset() noexcept {
   velocity_residual_.setZero();
   have_velocity_residual_ = false;
   have_zmp_residual_ = false;
+  last_leg_residual_.setZero();
+  last_leg_sole_ = Side::kLeft;
+  have_leg_residual_ = false;
   history_next_ = 0;
   history_count_ = 0;
   last_joints_.fill(0.0);
@@ -88,10 +91,39 @@ void SensorProcessor::reset() noexcept {
 }
 
 void SensorProcessor::process(const SensorFrame& frame, const SensorContext& context,
-                              MeasuredState& out) noexcept {
-  const SensorParameters& p = parameters_;
+                              MeasuredState& out, const LegMeasurement* legs) noexcept {
   std::uint32_t flags = kSensorsOk;
+  const bool body_angle_usable = checkInputs(frame, out, flags);
+  // The engine's own values: if they are not finite nothing can be measured against them.
+  const bool context_ok = finite(context.foot_world[0]) && finite(context.foot_world[1]) &&
+                          context.target_com_world.allFinite() &&
+                          context.expected_zmp_world.allFinite() &&
+                          context.target_com_velocity_world.allFinite();
+  if (!context_ok) {
+    out.flags = flags | kBadContext | kNoCom | kNoZmp;
+    out.com_valid = false;
+    out.com_velocity_valid = false;
+    out.com_velocity_world.setZero();
+    out.zmp_valid = false;
+    out.com_world = last_com_;
+    out.zmp_world = last_zmp_;
+    out.com_tilted_world.setZero();
+    out.com_tilted_world.head<2>() = last_com_;
+    out.cop_world = last_zmp_;
+    out.foot_load = {0.0, 0.0};
+    return;
+  }
+  const Past& past = pushHistory(context, flags);
+  measureZmp(frame, context, past, out, flags);
+  measureCom(context, past, legs, body_angle_usable, out, flags);
+  last_com_ = out.com_world;
+  last_zmp_ = out.zmp_world;
+  out.flags = flags;
+}
 
+bool SensorProcessor::checkInputs(const SensorFrame& frame, MeasuredState& out,
+                                  std::uint32_t& flags) noexcept {
+  const SensorParameters& p = parameters_;
   // Joint angles, one by one.
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const double q = frame.joint_angles[j];
@@ -140,28 +172,12 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
   }
   have_timestamp_ = true;
   out.timestamp = last_timestamp_;
+  return body_angle_usable;
+}
 
-  // The engine's own values: if they are not finite nothing can be measured against them.
-  const bool context_ok = finite(context.foot_world[0]) && finite(context.foot_world[1]) &&
-                          context.target_com_world.allFinite() &&
-                          context.expected_zmp_world.allFinite() &&
-                          context.target_com_velocity_world.allFinite();
-  if (!context_ok) {
-    out.flags = flags | kBadContext | kNoCom | kNoZmp;
-    out.com_valid = false;
-    out.com_velocity_valid = false;
-    out.com_velocity_world.setZero();
-    out.zmp_valid = false;
-    out.com_world = last_com_;
-    out.zmp_world = last_zmp_;
-    out.com_tilted_world.setZero();
-    out.com_tilted_world.head<2>() = last_com_;
-    out.cop_world = last_zmp_;
-    out.foot_load = {0.0, 0.0};
-    return;
-  }
-
-  // History of targets: push this frame, read the one d frames ago.
+const SensorProcessor::Past& SensorProcessor::pushHistory(const SensorContext& context,
+                                                          std::uint32_t& flags) noexcept {
+  // Push this frame's targets, read the ones d frames ago.
   constexpr int kCapacity = SensorParameters::kMaxDelay + 1;
   Past& slot = history_[static_cast<std::size_t>(history_next_)];
   slot.foot_world = context.foot_world;
@@ -170,15 +186,19 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
   slot.expected_zmp_world = context.expected_zmp_world;
   history_next_ = (history_next_ + 1) % kCapacity;
   if (history_count_ < kCapacity) ++history_count_;
-  int back = p.delay_frames;  // 0 = this frame
+  int back = parameters_.delay_frames;  // 0 = this frame
   if (back > history_count_ - 1) {
     back = history_count_ - 1;
     flags |= kHistoryShort;
   }
-  const Past& past =
-      history_[static_cast<std::size_t>((history_next_ - 1 - back + 2 * kCapacity) % kCapacity)];
+  return history_[static_cast<std::size_t>((history_next_ - 1 - back + 2 * kCapacity) % kCapacity)];
+}
 
+void SensorProcessor::measureZmp(const SensorFrame& frame, const SensorContext& context,
+                                 const Past& past, MeasuredState& out,
+                                 std::uint32_t& flags) noexcept {
   // Centre of pressure of the FSRs at the commanded foot poses of frame k-d.
+  const SensorParameters& p = parameters_;
   Eigen::Vector2d moment = Eigen::Vector2d::Zero();
   double total = 0.0;
   bool missing_loaded_foot = false;
@@ -213,6 +233,7 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
       total += forces[i];
     }
   }
+  out.zmp_valid = false;
   if (total > 0.0) {
     out.cop_world = moment / total;
     out.zmp_world =
@@ -220,61 +241,80 @@ void SensorProcessor::process(const SensorFrame& frame, const SensorContext& con
                                               p.zmp_filter_time, zmp_residual_, have_zmp_residual_);
     out.zmp_valid = out.zmp_world.allFinite();
     if (missing_loaded_foot) flags |= kZmpPartial;
-  } else {
-    out.zmp_valid = false;
   }
   if (!out.zmp_valid) {
     flags |= kNoZmp;
     out.cop_world = last_zmp_;
     out.zmp_world = last_zmp_;
   }
+}
 
-  // CoM of frame k-d tilted about the pivot by the body angles (Fig. 1).
-  Eigen::Vector3d pivot;
+Eigen::Vector3d SensorProcessor::pivotOf(const Past& past) const noexcept {
   const bool left = past.loaded[0];
   const bool right = past.loaded[1];
-  if (p.pivot == ComPivot::kSupportFoot) {
-    if (left && !right) {
-      pivot = past.foot_world[0].position_world;
-    } else if (right && !left) {
-      pivot = past.foot_world[1].position_world;
-    } else {
-      pivot = 0.5 * (past.foot_world[0].position_world + past.foot_world[1].position_world);
-    }
-  } else {
-    double ground =
-        0.5 * (past.foot_world[0].position_world.z() + past.foot_world[1].position_world.z());
-    if (left && !right) ground = past.foot_world[0].position_world.z();
-    if (right && !left) ground = past.foot_world[1].position_world.z();
-    pivot = {past.target_com_world.x(), past.target_com_world.y(), ground};
+  if (parameters_.pivot == ComPivot::kSupportFoot) {
+    if (left && !right) return past.foot_world[0].position_world;
+    if (right && !left) return past.foot_world[1].position_world;
+    return 0.5 * (past.foot_world[0].position_world + past.foot_world[1].position_world);
   }
-  out.com_tilted_world = pivot + bodyRotation(last_body_angle_) * (past.target_com_world - pivot);
+  double ground =
+      0.5 * (past.foot_world[0].position_world.z() + past.foot_world[1].position_world.z());
+  if (left && !right) ground = past.foot_world[0].position_world.z();
+  if (right && !left) ground = past.foot_world[1].position_world.z();
+  return {past.target_com_world.x(), past.target_com_world.y(), ground};
+}
+
+void SensorProcessor::measureCom(const SensorContext& context, const Past& past,
+                                 const LegMeasurement* legs, bool body_angle_usable,
+                                 MeasuredState& out, std::uint32_t& flags) noexcept {
+  const SensorParameters& p = parameters_;
+  // The CoM of frame k-d: from the legs, or tilted about the pivot by the body angles (Fig. 1).
+  const bool from_legs = p.com_source == ComSource::kKinematics && legs != nullptr && legs->valid &&
+                         legs->com_from_sole_world.allFinite();
+  const Eigen::Vector3d pivot = pivotOf(past);
+  out.com_tilted_world = from_legs
+                             ? Eigen::Vector3d(past.foot_world[index(legs->sole)].position_world +
+                                               legs->com_from_sole_world)
+                             : Eigen::Vector3d(pivot + bodyRotation(last_body_angle_) *
+                                                           (past.target_com_world - pivot));
+  const Eigen::Vector2d residual = (out.com_tilted_world - past.target_com_world).head<2>();
+  out.com_valid = false;
   if (body_angle_usable) {
     out.com_world = context.target_com_world.head<2>() +
-                    filtered((out.com_tilted_world - past.target_com_world).head<2>(),
-                             p.com_filter_time, com_residual_, have_com_residual_);
+                    filtered(residual, p.com_filter_time, com_residual_, have_com_residual_);
     out.com_valid = out.com_world.allFinite();
-  } else {
-    out.com_valid = false;
   }
-  // Its rate from the gyro: d/dt R(phi) (c - q) = R(phi) (w x (c - q)), roll and pitch only.
-  const Eigen::Vector3d tilt_rate{last_gyro_.x(), last_gyro_.y(), 0.0};
-  const Eigen::Vector2d rate =
-      (bodyRotation(last_body_angle_) * tilt_rate.cross(past.target_com_world - pivot)).head<2>();
-  out.com_velocity_world =
-      context.target_com_velocity_world +
-      filtered(rate, p.velocity_filter_time, velocity_residual_, have_velocity_residual_);
-  out.com_velocity_valid =
-      body_angle_usable && (flags & kGyroInvalid) == 0 && out.com_velocity_world.allFinite();
+  // Its rate: of the legs' residual (not across a change of the sole: the landing error of
+  // the new one is a step, not a speed), or from the gyro, d/dt R(phi) (c - q) =
+  // R(phi) (w x (c - q)) with roll and pitch only.
+  Eigen::Vector2d rate = Eigen::Vector2d::Zero();
+  bool rate_valid = (flags & kGyroInvalid) == 0;
+  if (p.com_source == ComSource::kKinematics) {
+    rate_valid = from_legs && have_leg_residual_ && legs->sole == last_leg_sole_;
+    if (rate_valid) rate = (residual - last_leg_residual_) / p.control_period;
+    have_leg_residual_ = from_legs;
+    if (from_legs) {
+      last_leg_residual_ = residual;
+      last_leg_sole_ = legs->sole;
+    }
+  } else {
+    const Eigen::Vector3d tilt_rate{last_gyro_.x(), last_gyro_.y(), 0.0};
+    rate =
+        (bodyRotation(last_body_angle_) * tilt_rate.cross(past.target_com_world - pivot)).head<2>();
+  }
+  // The gyro's filter runs every frame; the legs' only on the frames that have a rate.
+  if (p.com_source == ComSource::kTilt || rate_valid) {
+    out.com_velocity_world =
+        context.target_com_velocity_world +
+        filtered(rate, p.velocity_filter_time, velocity_residual_, have_velocity_residual_);
+  }
+  out.com_velocity_valid = rate_valid && body_angle_usable && out.com_velocity_world.allFinite();
   if (!out.com_velocity_valid) out.com_velocity_world = context.target_com_velocity_world;
   if (!out.com_valid) {
     flags |= kNoCom;
     out.com_world = last_com_;
     if (!out.com_tilted_world.allFinite()) out.com_tilted_world = past.target_com_world;
   }
-  last_com_ = out.com_world;
-  last_zmp_ = out.zmp_world;
-  out.flags = flags;
 }
 
 }  // namespace rstep

@@ -13,6 +13,9 @@
 //   support foot's sole origin (the paper's Fig. 1; midpoint of the loaded feet in double
 //   support) or the ground point under the target CoM (the authors' robot code: "under the
 //   torso"), see ComPivot.
+// - Or the CoM from the legs (com_source = kinematics, an rstep addition): the commanded position
+//   of the loaded sole plus the CoM relative to it from the measured joint angles and the IMU
+//   (LegMeasurement, computed by the engine).
 // - Measured CoM velocity (an rstep addition, for engine.feedback = velocity): the rate of the
 //   tilted CoM relative to the target, R(phi) (w x (c_target - q)) with the gyro's roll and pitch
 //   rates w, added to this frame's target velocity (delayed like the CoM).
@@ -73,12 +76,24 @@ enum class TiltSource : std::uint8_t {
   kSupportSole,
 };
 
+/// Where the measured CoM comes from.
+enum class ComSource : std::uint8_t {
+  kTilt,  ///< the target CoM rotated by the body tilt about a pivot (the paper's Fig. 1)
+  /// The legs' kinematics (an rstep addition, docs/sensors.md): the whole-body CoM of the
+  /// measured joint angles relative to the loaded sole, turned by the IMU's torso tilt, from
+  /// the commanded position of that sole (LegMeasurement). It also sees the joints yielding
+  /// under a push, which on compliant servos moves the CoM without tilting anything; its rate
+  /// is the measured CoM velocity (instead of the gyro's).
+  kKinematics,
+};
+
 /// docs/sensors.md has the table (name, unit, default, range).
 struct SensorParameters {
   static constexpr int kMaxDelay = 32;  ///< capacity of the target history [frames]
   int delay_frames = 3;                 ///< sensor delay d, 0..kMaxDelay [frames]
   ComPivot pivot = ComPivot::kSupportFoot;
   TiltSource tilt_source = TiltSource::kTorso;
+  ComSource com_source = ComSource::kTilt;
   /// First-order low-pass filters of the measurement residuals (measured - expected of frame
   /// k-d), time constants [s], >= 0; 0: off (the paper). An rstep addition (docs/sensors.md).
   double com_filter_time = 0.0;
@@ -97,6 +112,7 @@ struct SensorParameters {
 
 inline constexpr std::array<std::string_view, 2> kComPivotNames{"support_foot", "under_com"};
 inline constexpr std::array<std::string_view, 2> kTiltSourceNames{"torso", "support_sole"};
+inline constexpr std::array<std::string_view, 2> kComSourceNames{"tilt", "kinematics"};
 
 /// The declaration of every field (parameter_declaration.hpp).
 template <class V>
@@ -109,6 +125,11 @@ void visit(SensorParameters& p, V& v) {
   v.choice("tilt_source",
            "the tilt of the measured CoM: the IMU's (the paper) or the support sole's (rstep)",
            p.tilt_source, kTiltSourceNames);
+  v.choice(
+      "com_source",
+      "the measured CoM: the target tilted by the body angles (Fig. 1) or the legs' kinematics "
+      "(rstep)",
+      p.com_source, kComSourceNames);
   v.number({"com_filter_time", "s", Range::closed(0, 10),
             "low-pass time constant of the CoM residual; 0: off (rstep)"},
            p.com_filter_time);
@@ -116,7 +137,7 @@ void visit(SensorParameters& p, V& v) {
             "low-pass time constant of the ZMP residual; 0: off (rstep)"},
            p.zmp_filter_time);
   v.number({"velocity_filter_time", "s", Range::closed(0, 10),
-            "low-pass time constant of the gyro CoM velocity residual; 0: off (rstep)"},
+            "low-pass time constant of the measured CoM velocity residual; 0: off (rstep)"},
            p.velocity_filter_time);
   v.number({"control_period", "s", Range::positive(), "timestamp fallback step; equals preview.dt"},
            p.control_period);
@@ -150,6 +171,16 @@ struct SensorContext {
   Eigen::Vector2d expected_zmp_world = Eigen::Vector2d::Zero();  ///< this frame's ZMP [m]
   /// This frame's target CoM velocity [m/s] (for the measured CoM velocity).
   Eigen::Vector2d target_com_velocity_world = Eigen::Vector2d::Zero();
+};
+
+/// The CoM measured by the legs (ComSource::kKinematics), computed by the caller from this
+/// frame's sensors: the whole-body CoM of the measured joint angles relative to the origin of
+/// the sole that carries the weight, in world-aligned axes (the IMU's tilt and the torso's
+/// heading applied). The processor adds the commanded position of that sole of frame k-d.
+struct LegMeasurement {
+  Side sole = Side::kLeft;
+  Eigen::Vector3d com_from_sole_world = Eigen::Vector3d::Zero();  ///< [m]
+  bool valid = false;  ///< false (e.g. a joint angle not finite): the tilt model is used
 };
 
 /// Flags of one frame (bit set = it happened).
@@ -187,12 +218,15 @@ struct MeasuredState {
   bool zmp_valid = false;
   /// Delay-compensated CoM velocity [m/s] (an rstep addition): this frame's target velocity
   /// plus the rate at which the body tilt of frame k-d moves the tilted CoM, from the gyro:
-  /// R(phi) (w x (c_target - q)), w = (w_roll, w_pitch, 0) (the yaw rate is the plan's).
-  /// Valid when the gyro, the body angles and the context are.
+  /// R(phi) (w x (c_target - q)), w = (w_roll, w_pitch, 0) (the yaw rate is the plan's);
+  /// with com_source = kinematics the rate of the legs' CoM residual instead. Valid when the
+  /// gyro (the legs), the body angles and the context are.
   Eigen::Vector2d com_velocity_world = Eigen::Vector2d::Zero();
   bool com_velocity_valid = false;
-  Eigen::Vector3d com_tilted_world = Eigen::Vector3d::Zero();  ///< c_tilt of frame k-d [m]
-  Eigen::Vector2d cop_world = Eigen::Vector2d::Zero();         ///< raw CoP (of frame k-d) [m]
+  /// The measured CoM of frame k-d, before the delay compensation and the filter: c_tilt, or
+  /// the legs' CoM with com_source = kinematics [m].
+  Eigen::Vector3d com_tilted_world = Eigen::Vector3d::Zero();
+  Eigen::Vector2d cop_world = Eigen::Vector2d::Zero();   ///< raw CoP (of frame k-d) [m]
   std::array<double, kSideCount> foot_load{};            ///< sum of valid FSRs [N] (0 if invalid)
   Eigen::Vector2d body_angle = Eigen::Vector2d::Zero();  ///< used (roll, pitch) [rad]
   JointAngles joint_angles{};                            ///< checked [rad]
@@ -215,8 +249,10 @@ class SensorProcessor {
   static Expected<SensorProcessor> create(const SensorParameters& parameters,
                                           const FootDescription& feet);
 
-  /// One frame; `out` is fully overwritten.
-  void process(const SensorFrame& frame, const SensorContext& context, MeasuredState& out) noexcept;
+  /// One frame; `out` is fully overwritten. `legs` is read with com_source = kinematics (and
+  /// may be null otherwise, or when the legs measured nothing: then the tilt model is used).
+  void process(const SensorFrame& frame, const SensorContext& context, MeasuredState& out,
+               const LegMeasurement* legs = nullptr) noexcept;
   /// Forgets the history and every last valid value.
   void reset() noexcept;
 
@@ -238,6 +274,15 @@ class SensorProcessor {
 
   Eigen::Vector2d filtered(const Eigen::Vector2d& residual, double time_constant,
                            Eigen::Vector2d& state, bool& have) const noexcept;
+  // The stages of process(): inputs checked (returns whether the body angles are usable), the
+  // history, the ZMP, the CoM and its velocity.
+  bool checkInputs(const SensorFrame& frame, MeasuredState& out, std::uint32_t& flags) noexcept;
+  const Past& pushHistory(const SensorContext& context, std::uint32_t& flags) noexcept;
+  void measureZmp(const SensorFrame& frame, const SensorContext& context, const Past& past,
+                  MeasuredState& out, std::uint32_t& flags) noexcept;
+  [[nodiscard]] Eigen::Vector3d pivotOf(const Past& past) const noexcept;
+  void measureCom(const SensorContext& context, const Past& past, const LegMeasurement* legs,
+                  bool body_angle_usable, MeasuredState& out, std::uint32_t& flags) noexcept;
 
   SensorParameters parameters_;
   std::array<std::array<Eigen::Vector2d, kFsrCount>, kSideCount> fsr_{};
@@ -260,6 +305,10 @@ class SensorProcessor {
   bool have_zmp_residual_ = false;
   Eigen::Vector2d velocity_residual_ = Eigen::Vector2d::Zero();  ///< filtered [m/s]
   bool have_velocity_residual_ = false;
+  // The legs' CoM residual of the last frame (unfiltered) and its sole, for its rate.
+  Eigen::Vector2d last_leg_residual_ = Eigen::Vector2d::Zero();
+  Side last_leg_sole_ = Side::kLeft;
+  bool have_leg_residual_ = false;
 };
 
 }  // namespace rstep
