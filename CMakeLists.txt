@@ -36,6 +36,31 @@ cmake_dependent_option(RSTEP_WITH_MPI
   "Build the experiments with MPI (mpirun -np K rstep experiment ...)" ON "RSTEP_BUILD_APP" OFF)
 option(RSTEP_INSTALL "Generate the install rules, the CMake package and the Debian package"
   ${PROJECT_IS_TOP_LEVEL})
+# The Python module `rstep` (python/, docs/python.md): pybind11, NumPy and the interpreter from
+# Debian (python3-pybind11, python3-numpy, python3-dev). Debian's /usr/bin/python3 is the default
+# interpreter, since the one first on PATH may be another that does not see Debian's packages.
+# OFF under RSTEP_SANITIZE: an ASan-built extension cannot be loaded into an uninstrumented
+# interpreter.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the bindings")
+endif()
+set(_rstep_python_found OFF)
+if(RSTEP_BUILD_APP AND NOT RSTEP_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(_rstep_python_found ON)
+  endif()
+endif()
+cmake_dependent_option(RSTEP_BUILD_PYTHON
+  "Build the Python module rstep (needs RSTEP_BUILD_APP, pybind11 and Python 3; not with RSTEP_SANITIZE)"
+  ON "_rstep_python_found" OFF)
+if(RSTEP_BUILD_PYTHON)
+  # The module links the static libraries into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 if(NOT RSTEP_BUILD_CONFIG)
   message(STATUS "rstep: RSTEP_BUILD_CONFIG is OFF, so RSTEP_BUILD_APP is too")
 endif()
@@ -87,6 +112,11 @@ if(RSTEP_BUILD_APP)
   # The rstep program: all of the above.
   find_package(CLI11 REQUIRED)
   add_subdirectory(app)
+endif()
+
+# The Python module: the libraries above bound with pybind11.
+if(RSTEP_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(RSTEP_BUILD_TESTS)

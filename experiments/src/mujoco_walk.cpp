@@ -314,9 +314,7 @@ std::string mujocoWalkSummaryJson(const MujocoWalkResult& result) {
   return json.text() + "\n";
 }
 
-Expected<WalkOutputs> writeMujocoWalkOutputs(const MujocoWalkResult& result,
-                                             const std::filesystem::path& dir,
-                                             const std::optional<std::filesystem::path>& gnuplot) {
+std::vector<Column> mujocoWalkLogColumns(const MujocoWalkResult& result) {
   const std::vector<MujocoFrame>& f = result.frames;
   std::vector<RowColumn> plant{
       {"com_true_z", [&f](std::size_t i) { return f[i].com_z; }},
@@ -331,6 +329,12 @@ Expected<WalkOutputs> writeMujocoWalkOutputs(const MujocoWalkResult& result,
     plant.push_back({"q_true_" + std::string(kJointNames[j]),
                      [&f, j](std::size_t i) { return f[i].joints_true[j]; }});
   }
+  return walkLogColumns(result.rows, plant);
+}
+
+Expected<WalkOutputs> writeMujocoWalkOutputs(const MujocoWalkResult& result,
+                                             const std::filesystem::path& dir,
+                                             const std::optional<std::filesystem::path>& gnuplot) {
   std::vector<Marker> markers;
   for (const mujoco::Push& p : result.options.pushes) markers.push_back({p.start, "push", "red"});
   if (result.summary.pendulum.hit_time) {
@@ -338,7 +342,7 @@ Expected<WalkOutputs> writeMujocoWalkOutputs(const MujocoWalkResult& result,
   }
   const WalkSummary& s = result.summary.walk;
   if (s.fell) markers.push_back({s.fall_time, "fall", "black"});
-  return writeWalkFiles(dir, walkLogColumns(result.rows, plant), mujocoWalkSummaryJson(result),
+  return writeWalkFiles(dir, mujocoWalkLogColumns(result), mujocoWalkSummaryJson(result),
                         walkPlots(result.rows, result.footsteps, result.foot, markers), gnuplot);
 }
 

@@ -414,16 +414,21 @@ Expected<WalkOutputs> writeWalkFiles(const std::filesystem::path& dir, std::span
   return outputs;
 }
 
-Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::filesystem::path& dir,
-                                       const std::optional<std::filesystem::path>& gnuplot) {
+std::vector<Column> walkLogColumns(const WalkResult& result) {
   const std::vector<WalkRow>& rows = result.rows;
   const std::vector<RowColumn> plant{
       {"zmp_outside", [&rows](std::size_t i) { return rows[i].zmp_outside; }},
       {"capture_outside", [&rows](std::size_t i) { return rows[i].capture_outside; }}};
+  return walkLogColumns(rows, plant);
+}
+
+Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::filesystem::path& dir,
+                                       const std::optional<std::filesystem::path>& gnuplot) {
+  const std::vector<WalkRow>& rows = result.rows;
   std::vector<Marker> markers;
   for (const sim::Push& p : result.options.pushes) markers.push_back({p.time, "push", "red"});
   if (result.summary.fell) markers.push_back({result.summary.fall_time, "fall", "black"});
-  return writeWalkFiles(dir, walkLogColumns(rows, plant), walkSummaryJson(result),
+  return writeWalkFiles(dir, walkLogColumns(result), walkSummaryJson(result),
                         walkPlots(rows, result.footsteps, result.foot, markers), gnuplot);
 }
 

@@ -127,6 +127,9 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
 /// sensor_delay_frames, noise, video_frames.
 std::string mujocoWalkSummaryJson(const MujocoWalkResult& result);
 
+/// log.csv's columns (see writeMujocoWalkOutputs).
+std::vector<Column> mujocoWalkLogColumns(const MujocoWalkResult& result);
+
 /// log.csv (the LIPM walk's columns, then com_true_z, com_vel_true_z, torso_tilt, cop_valid,
 /// sole_force_l/_r, impulse_x/y, q_true_<Joint> (the simulation's angles), fell, q_<Joint> (the
 /// command)), summary.json and the plots top, x, y in `dir` (created).

@@ -90,6 +90,8 @@ Expected<WalkOutputs> writeWalkOutputs(const WalkResult& result, const std::file
 
 /// summary.json's text.
 std::string walkSummaryJson(const WalkResult& result);
+/// log.csv's columns (walkLogColumns below with the LIPM's zmp_outside and capture_outside).
+std::vector<Column> walkLogColumns(const WalkResult& result);
 
 // ---------------------------------------------------------------------------------------------
 // Shared by the walks on every plant (the LIPM robot here, the MuJoCo Nao in mujoco_walk.hpp).
