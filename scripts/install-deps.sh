@@ -15,6 +15,8 @@ packages=(
   libmujoco-dev          # rstep_mujoco: the simulated Nao (MuJoCo 2.2.2)
   libglfw3-dev xvfb xauth ffmpeg  # rstep_mujoco: off-screen video (GLFW under Xvfb, encoding)
   libopenmpi-dev openmpi-bin      # experiment campaigns over MPI ranks (mpirun)
+  python3-dev python3-pybind11 python3-numpy  # the Python module rstep (python/)
+  python3-pytest python3-matplotlib           # its tests and examples (tests/python, examples/python)
 )
 
 missing=()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the Debian package rstep_<version>_amd64.deb from a build directory (default build/,
 # built by scripts/build.sh) with CPack, and prints its control fields. With --check (as root):
-# installs it, runs the installed `rstep --help` and a 2 s walk from /tmp, and removes it again.
+# installs it, runs the installed `rstep --help` and a 2 s walk from /tmp (and through the Python
+# module, when packed), and removes it again.
 # docs/install.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,5 +33,14 @@ if [ "$check" = 1 ]; then
   test -f "$out/walk/summary.json"
   test -f /usr/lib/cmake/rstep/rstepConfig.cmake
   rm -rf "$out"
-  echo "installed, walked from /tmp with $(command -v rstep), removed"
+  echo "installed, walked from /tmp with $(command -v rstep)"
+  # The Python module, when the package has it: imported by Debian's interpreter from /tmp,
+  # with the installed robot description.
+  if dpkg -L rstep | grep -q '/dist-packages/rstep/__init__.py$'; then
+    (cd /tmp && /usr/bin/python3 -c 'import rstep
+assert rstep.data_file("robots/nao_v5.yaml").startswith("/usr/share/rstep/"), rstep.data_file("robots/nao_v5.yaml")
+assert not rstep.walk(duration=2.0)["summary"]["fell"]')
+    echo "imported rstep from /tmp with /usr/bin/python3 and walked"
+  fi
+  echo "removed"
 fi

@@ -6,8 +6,8 @@ get_filename_component(RSTEP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLU
 # Each test carries its executable's name without "test_" as label (`ctest -L engine_parts`),
 # its group's label and a timeout well above its longest run (the demo: about 70 s in Release,
 # minutes with ASan). Groups: unit (one unit each, fast: `ctest -L unit`), scenario (closed
-# loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package, slow (over
-# 20 s in Release).
+# loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package, python (the
+# Python module, tests/python), slow (over 20 s in Release).
 set(RSTEP_GROUPS_test_core unit)
 set(RSTEP_GROUPS_test_realtime unit)
 set(RSTEP_GROUPS_test_allocation_counter unit)
@@ -93,6 +93,11 @@ foreach(part mpc mujoco mujoco_experiments mpi)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The Python module (python/): pytest through CTest.
+if(RSTEP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The package: the build tree installed into a temporary prefix, tests/consumer built against it
 # with find_package(rstep) and run, and the installed rstep walking from another directory.
