@@ -19,7 +19,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=8.0, help="simulated time [s]")
     parser.add_argument("--push-time", type=float, default=3.0, help="start of the push [s]")
-    parser.add_argument("--force", type=float, nargs=2, default=(0.0, 40.0), metavar=("FX", "FY"),
+    parser.add_argument("--force", type=float, nargs=2, default=(40.0, 0.0), metavar=("FX", "FY"),
                         help="force on the body, world frame [N]")
     parser.add_argument("--push-duration", type=float, default=0.1, help="[s]")
     parser.add_argument("--out", default="walk_and_push.png", help="the PNG to write")

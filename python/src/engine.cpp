@@ -1,5 +1,7 @@
 // The core through Python: gains(), PreviewController, the SensorFrame and WalkRequest the
 // engine reads, and WalkingEngine with its signals as a dict.
+#include "engine.hpp"
+
 #include <pybind11/numpy.h>
 
 #include <array>
@@ -7,7 +9,6 @@
 #include <vector>
 
 #include "bindings.hpp"
-#include "engine.hpp"
 #include "parameter_dicts.hpp"
 #include "rstep/core/control/preview_controller.hpp"
 #include "rstep/core/control/preview_gains.hpp"
@@ -63,11 +64,12 @@ struct Controller {
 };
 
 Controller makeController(const py::object& preview, const py::object& step_modifier) {
-  const auto p = preview.is_none() ? PreviewParameters{}
-                                   : readDeclared<PreviewParameters>(preview.cast<py::dict>(), "preview");
-  const auto m = step_modifier.is_none()
-                     ? StepModifierParameters{}
-                     : readDeclared<StepModifierParameters>(step_modifier.cast<py::dict>(), "step_modifier");
+  const auto p = preview.is_none()
+                     ? PreviewParameters{}
+                     : readDeclared<PreviewParameters>(preview.cast<py::dict>(), "preview");
+  const auto m = step_modifier.is_none() ? StepModifierParameters{}
+                                         : readDeclared<StepModifierParameters>(
+                                               step_modifier.cast<py::dict>(), "step_modifier");
   return {valueOr(PreviewController::create(p, m)), {}};
 }
 
@@ -80,9 +82,8 @@ py::dict controllerStep(Controller& c, const std::optional<Eigen::Vector2d>& com
   }
   std::array<AxisMeasurement, 2> measurement{};
   for (int i = 0; i < 2 && com; ++i) {
-    measurement[static_cast<std::size_t>(i)] = {(*com)(i), (*zmp)(i),
-                                                com_velocity ? (*com_velocity)(i) : 0.0,
-                                                com_velocity.has_value()};
+    measurement[static_cast<std::size_t>(i)] = {
+        (*com)(i), (*zmp)(i), com_velocity ? (*com_velocity)(i) : 0.0, com_velocity.has_value()};
   }
   c.steps.clear();
   for (const auto& [id, begin] : steps) c.steps.push_back({id, begin, {false, false}});
@@ -100,8 +101,7 @@ py::dict controllerStep(Controller& c, const std::optional<Eigen::Vector2d>& com
   return d;
 }
 
-constexpr std::array<const char*, 4> kWalkStateNames{"standing", "starting", "walking",
-                                                     "stopping"};
+constexpr std::array<const char*, 4> kWalkStateNames{"standing", "starting", "walking", "stopping"};
 constexpr std::array<const char*, 3> kPhaseNames{"standing", "double_support", "single_support"};
 constexpr std::array<const char*, 2> kSideNames{"left", "right"};
 constexpr std::array<const char*, 3> kFallCauseNames{"none", "tilt", "com_outside"};
@@ -244,23 +244,24 @@ void bindEngine(py::module_& m) {
       .def_readwrite("body_angle", &SensorFrame::body_angle)
       .def_readwrite("gyro_torso", &SensorFrame::gyro_torso)
       .def_readwrite("accelerometer_torso", &SensorFrame::accelerometer_torso)
-      .def_property(
-          "fsr_force", &sensorFsr,
-          [](SensorFrame& s, const Eigen::Matrix<double, 2, 4>& f) {
-            for (int i = 0; i < 2; ++i) {
-              for (int j = 0; j < 4; ++j) s.fsr_force[std::size_t(i)][std::size_t(j)] = f(i, j);
-            }
-          })
+      .def_property("fsr_force", &sensorFsr,
+                    [](SensorFrame& s, const Eigen::Matrix<double, 2, 4>& f) {
+                      for (int i = 0; i < 2; ++i) {
+                        for (int j = 0; j < 4; ++j)
+                          s.fsr_force[std::size_t(i)][std::size_t(j)] = f(i, j);
+                      }
+                    })
       .def_readwrite("timestamp", &SensorFrame::timestamp);
 
   py::class_<Engine>(m, "WalkingEngine", "The walking engine: one step() per control frame.")
-      .def(py::init(&makeEngine), py::arg("robot") = py::none(),
-           py::arg("parameters") = py::none(),
+      .def(py::init(&makeEngine), py::arg("robot") = py::none(), py::arg("parameters") = py::none(),
            "robot: None (the shipped Nao) or a description file; parameters: None (the "
            "library's defaults), a parameter file or a dict of its keys.")
       .def(
           "reset",
-          [](Engine& e, double x, double y, double yaw) { e.engine.reset(Pose2{x, y, yaw}); },
+          [](Engine& e, double x, double y, double yaw) {
+            e.engine.reset(Pose2{x, y, yaw});
+          },
           py::arg("x") = 0.0, py::arg("y") = 0.0, py::arg("yaw") = 0.0,
           "Back to standing with the feet's centre at (x, y, yaw), world frame.")
       .def(
@@ -285,8 +286,8 @@ void bindEngine(py::module_& m) {
           "set_reactive_stepping",
           [](Engine& e, bool enabled) { e.engine.setReactiveStepping(enabled); },
           py::arg("enabled"))
-      .def_property_readonly("gains",
-                             [](const Engine& e) { return gainsDict(e.engine.controller().gains()); });
+      .def_property_readonly(
+          "gains", [](const Engine& e) { return gainsDict(e.engine.controller().gains()); });
 }
 
 }  // namespace rstep::python

@@ -65,12 +65,12 @@ py::list footstepsList(const std::vector<Footstep>& footsteps) {
   return list;
 }
 
-py::dict walk(const std::string& plant, const Eigen::Vector3d& speed, double duration,
-              double start, double stop, const std::vector<std::vector<double>>& pushes,
-              double push_duration, bool reactive, bool observer, std::uint64_t seed,
-              std::optional<int> delay, double com_noise, double zmp_noise,
-              std::optional<double> gyro_noise, const py::object& robot,
-              const py::object& parameters, const std::string& profile, bool log) {
+py::dict walk(const std::string& plant, const Eigen::Vector3d& speed, double duration, double start,
+              double stop, const std::vector<std::vector<double>>& pushes, double push_duration,
+              bool reactive, bool observer, std::uint64_t seed, std::optional<int> delay,
+              double com_noise, double zmp_noise, std::optional<double> gyro_noise,
+              const py::object& robot, const py::object& parameters, const std::string& profile,
+              bool log) {
   const bool mujoco = mujocoPlant(plant);
   ex::WalkOptions options;
   options.speed = speed;
@@ -114,8 +114,8 @@ py::dict walk(const std::string& plant, const Eigen::Vector3d& speed, double dur
   m.start_time = start;
   m.stop_time = stop;
   for (const sim::Push& push : options.pushes) {
-    m.pushes.push_back({push.time, Eigen::Vector3d(push.value.x(), push.value.y(), 0.0),
-                        push.duration});
+    m.pushes.push_back(
+        {push.time, Eigen::Vector3d(push.value.x(), push.value.y(), 0.0), push.duration});
   }
   m.reactive = reactive;
   m.observer = observer;
@@ -331,12 +331,11 @@ py::dict experiment(const std::string& name, std::optional<int> trials, std::uin
 
 void bindExperiments(py::module_& m) {
   const std::vector<std::vector<double>> none;
-  m.def("walk", &walk, py::arg("plant") = "lipm",
-        py::arg("speed") = Eigen::Vector3d(0.1, 0.0, 0.0), py::arg("duration") = 10.0,
-        py::arg("start") = 0.5, py::arg("stop") = -1.0, py::arg("pushes") = none,
-        py::arg("push_duration") = 0.1, py::arg("reactive") = true, py::arg("observer") = true,
-        py::arg("seed") = 1, py::arg("delay") = py::none(), py::arg("com_noise") = 0.0,
-        py::arg("zmp_noise") = 0.0, py::arg("gyro_noise") = py::none(),
+  m.def("walk", &walk, py::arg("plant") = "lipm", py::arg("speed") = Eigen::Vector3d(0.1, 0.0, 0.0),
+        py::arg("duration") = 10.0, py::arg("start") = 0.5, py::arg("stop") = -1.0,
+        py::arg("pushes") = none, py::arg("push_duration") = 0.1, py::arg("reactive") = true,
+        py::arg("observer") = true, py::arg("seed") = 1, py::arg("delay") = py::none(),
+        py::arg("com_noise") = 0.0, py::arg("zmp_noise") = 0.0, py::arg("gyro_noise") = py::none(),
         py::arg("robot") = py::none(), py::arg("parameters") = py::none(),
         py::arg("profile") = "stiff", py::arg("log") = true,
         "`rstep walk`: the engine in closed loop with a plant. Returns {'summary': summary.json "
@@ -344,24 +343,22 @@ void bindExperiments(py::module_& m) {
   m.def("envelope", &envelope, py::arg("plant") = "lipm",
         py::arg("speed") = Eigen::Vector3d(0.1, 0.0, 0.0), py::arg("configurations") = py::none(),
         py::arg("directions") = 8, py::arg("phases") = 10, py::arg("time") = 4.0,
-        py::arg("push_duration") = 0.1, py::arg("impulse_max") = 6.0,
-        py::arg("resolution") = 0.05, py::arg("settle") = 3.0, py::arg("seed") = 1,
-        py::arg("jobs") = 1, py::arg("scan") = 0, py::arg("robot") = py::none(),
-        py::arg("parameters") = py::none(), py::arg("delay") = 0, py::arg("com_noise") = 0.0,
-        py::arg("zmp_noise") = 0.0, py::arg("gyro_noise") = py::none(),
+        py::arg("push_duration") = 0.1, py::arg("impulse_max") = 6.0, py::arg("resolution") = 0.05,
+        py::arg("settle") = 3.0, py::arg("seed") = 1, py::arg("jobs") = 1, py::arg("scan") = 0,
+        py::arg("robot") = py::none(), py::arg("parameters") = py::none(), py::arg("delay") = 0,
+        py::arg("com_noise") = 0.0, py::arg("zmp_noise") = 0.0, py::arg("gyro_noise") = py::none(),
         py::arg("profile") = "stiff",
         "`rstep experiment envelope`: the threshold impulse of every (configuration, direction, "
         "phase) cell. Returns envelope.json as a dict, with 'cells'.");
 #ifdef RSTEP_HAVE_MUJOCO
   m.def("experiment", &experiment, py::arg("name"), py::arg("trials") = py::none(),
         py::arg("seed") = 1, py::arg("jobs") = 1, py::arg("duration") = py::none(),
-        py::arg("time") = py::none(), py::arg("window") = py::none(),
-        py::arg("speed") = py::none(), py::arg("azimuth") = py::none(),
-        py::arg("push_force") = 20.0, py::arg("push_duration") = 0.1,
-        py::arg("momentum") = 1.13, py::arg("layout") = "one-foot", py::arg("beam_x") = py::none(),
-        py::arg("beam_y") = py::none(), py::arg("beam_length") = py::none(),
-        py::arg("profile") = "stiff", py::arg("robot") = py::none(),
-        py::arg("parameters") = py::none(),
+        py::arg("time") = py::none(), py::arg("window") = py::none(), py::arg("speed") = py::none(),
+        py::arg("azimuth") = py::none(), py::arg("push_force") = 20.0,
+        py::arg("push_duration") = 0.1, py::arg("momentum") = 1.13, py::arg("layout") = "one-foot",
+        py::arg("beam_x") = py::none(), py::arg("beam_y") = py::none(),
+        py::arg("beam_length") = py::none(), py::arg("profile") = "stiff",
+        py::arg("robot") = py::none(), py::arg("parameters") = py::none(),
         "`rstep experiment push|pendulum|beam` on the MuJoCo Nao. Returns results.json as a "
         "dict, with 'trials'.");
 #endif

@@ -64,8 +64,8 @@ class DictReadVisitor {
     }
     const auto list = v.cast<py::sequence>();
     for (int i = 0; i < values.size; ++i) {
-      values[i] = toNumber(list[static_cast<std::size_t>(i)], n + "[" + std::to_string(i) + "]",
-                           f.unit);
+      values[i] =
+          toNumber(list[static_cast<std::size_t>(i)], n + "[" + std::to_string(i) + "]", f.unit);
     }
   }
   void flag(std::string_view key, std::string_view, bool& value) {
@@ -125,7 +125,7 @@ class DictReadVisitor {
   py::object take(std::string_view key) {
     Level& level = levels_.back();
     level.seen.emplace_back(key);
-    const py::str k(std::string(key));
+    const py::str k{std::string(key)};
     return level.dict.contains(k) ? py::reinterpret_borrow<py::object>(level.dict[k])
                                   : py::object();
   }

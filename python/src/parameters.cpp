@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "parameter_dicts.hpp"
 #include "rstep/config/engine_loader.hpp"
 #include "rstep/config/robot_loader.hpp"
-#include "parameter_dicts.hpp"
 
 namespace rstep::python {
 namespace {
@@ -16,7 +16,8 @@ std::filesystem::path data_directory;  // set once at import by the package
 
 std::optional<std::filesystem::path> pathOf(const py::object& object) {
   if (py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__")) {
-    return std::filesystem::path(py::module_::import("os").attr("fspath")(object).cast<std::string>());
+    return std::filesystem::path(
+        py::module_::import("os").attr("fspath")(object).cast<std::string>());
   }
   return std::nullopt;
 }
@@ -35,7 +36,8 @@ std::filesystem::path shippedFile(const std::string& relative) {
 void setDataDirectory(const std::filesystem::path& directory) { data_directory = directory; }
 
 RobotDescription robotFrom(const py::object& robot) {
-  if (robot.is_none()) return valueOr(config::loadRobotDescription(shippedFile("robots/nao_v5.yaml")));
+  if (robot.is_none())
+    return valueOr(config::loadRobotDescription(shippedFile("robots/nao_v5.yaml")));
   if (auto path = pathOf(robot)) return valueOr(config::loadRobotDescription(*path));
   throw py::type_error("robot: must be None (the shipped Nao) or the path of a description");
 }

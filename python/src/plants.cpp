@@ -20,7 +20,8 @@ sim::FallCriterion fallCriterion(const std::string& name) {
   if (name == "zmp") return sim::FallCriterion::kZmp;
   if (name == "capture_point") return sim::FallCriterion::kCapturePoint;
   if (name == "either") return sim::FallCriterion::kEither;
-  throw py::value_error("fall_criterion = '" + name + "': must be one of zmp, capture_point, either");
+  throw py::value_error("fall_criterion = '" + name +
+                        "': must be one of zmp, capture_point, either");
 }
 
 /// The LIPM robot of runLipmWalk (`rstep walk --plant lipm`): the engine's g, zc, dt, the
@@ -28,7 +29,7 @@ sim::FallCriterion fallCriterion(const std::string& name) {
 sim::LipmRobot makeLipmRobot(const Engine& engine, const std::vector<std::vector<double>>& pushes,
                              std::uint64_t seed, const Eigen::Vector2d& com_noise,
                              const Eigen::Vector2d& zmp_noise, const Eigen::Vector2d& gyro_noise,
-                             int delay_frames, const std::string& fall_criterion,
+                             std::optional<int> delay_frames, const std::string& fall_criterion,
                              bool saturate_zmp) {
   const EngineParameters& parameters = engine.engine.parameters();
   sim::LipmPlantParameters plant;
@@ -40,7 +41,8 @@ sim::LipmRobot makeLipmRobot(const Engine& engine, const std::vector<std::vector
   plant.com_noise_std = com_noise;
   plant.zmp_noise_std = zmp_noise;
   plant.gyro_noise_std = gyro_noise;
-  plant.delay_frames = delay_frames;
+  // By default the delay the engine compensates (sensors.delay_frames).
+  plant.delay_frames = delay_frames.value_or(parameters.sensors.delay_frames);
   plant.fall_criterion = fallCriterion(fall_criterion);
   std::vector<sim::Push> list;
   for (std::size_t i = 0; i < pushes.size(); ++i) {
@@ -52,9 +54,12 @@ sim::LipmRobot makeLipmRobot(const Engine& engine, const std::vector<std::vector
 
 const char* lipmFallReason(sim::FallReason reason) {
   switch (reason) {
-    case sim::FallReason::kZmpOutside: return "zmp_outside";
-    case sim::FallReason::kCapturePointOutside: return "capture_point_outside";
-    default: return "";
+    case sim::FallReason::kZmpOutside:
+      return "zmp_outside";
+    case sim::FallReason::kCapturePointOutside:
+      return "capture_point_outside";
+    default:
+      return "";
   }
 }
 
@@ -62,7 +67,8 @@ const char* lipmFallReason(sim::FallReason reason) {
 mujoco::NaoSimulation makeNaoSimulation(const py::object& robot, const std::string& profile,
                                         std::uint64_t seed, std::optional<int> delay_frames,
                                         const std::vector<std::vector<double>>& pushes) {
-  mujoco::SimulationOptions options = mujoco::profileOptions(valueOr(mujoco::parseRobotProfile(profile)));
+  mujoco::SimulationOptions options =
+      mujoco::profileOptions(valueOr(mujoco::parseRobotProfile(profile)));
   options.seed = seed;
   if (delay_frames) options.delay_frames = *delay_frames;
   for (std::size_t i = 0; i < pushes.size(); ++i) {
@@ -74,9 +80,12 @@ mujoco::NaoSimulation makeNaoSimulation(const py::object& robot, const std::stri
 
 const char* mujocoFallReason(mujoco::FallReason reason) {
   switch (reason) {
-    case mujoco::FallReason::kTilt: return "tilt";
-    case mujoco::FallReason::kBodyContact: return "body_contact";
-    default: return "";
+    case mujoco::FallReason::kTilt:
+      return "tilt";
+    case mujoco::FallReason::kBodyContact:
+      return "body_contact";
+    default:
+      return "";
   }
 }
 #endif
@@ -88,7 +97,9 @@ sim::Push forcePulse(const std::vector<double>& push, double default_duration, i
     throw py::value_error("pushes[" + std::to_string(index) +
                           "]: must be (time, fx, fy) or (time, fx, fy, duration) (s, N, N, s)");
   }
-  const sim::Push pulse{sim::PushKind::kForce, push[0], {push[1], push[2]},
+  const sim::Push pulse{sim::PushKind::kForce,
+                        push[0],
+                        {push[1], push[2]},
                         push.size() == 4 ? push[3] : default_duration};
   raiseIf(sim::validate(pulse, index));
   return pulse;
@@ -101,15 +112,15 @@ void bindPlants(py::module_& m) {
                              "engine.step(request, robot.sensors()) and robot.advance(engine).")
       .def(py::init(&makeLipmRobot), py::arg("engine"),
            py::arg("pushes") = std::vector<std::vector<double>>{}, py::arg("seed") = 1,
-           py::arg("com_noise") = zero, py::arg("zmp_noise") = zero,
-           py::arg("gyro_noise") = zero, py::arg("delay_frames") = 0,
-           py::arg("fall_criterion") = "capture_point", py::arg("saturate_zmp") = true,
+           py::arg("com_noise") = zero, py::arg("zmp_noise") = zero, py::arg("gyro_noise") = zero,
+           py::arg("delay_frames") = py::none(), py::arg("fall_criterion") = "capture_point",
+           py::arg("saturate_zmp") = true,
            "engine: the WalkingEngine it walks with (g, zc, dt, feet, mass); pushes: force "
            "pulses (time, fx, fy[, duration]) [s, N, N, s], world frame; noise std (x, y) [m], "
-           "gyro (roll, pitch) [rad/s].")
+           "gyro (roll, pitch) [rad/s]; delay_frames: None is the engine's sensors.delay_frames.")
       .def(
-          "reset", [](sim::LipmRobot& r, const Engine& e) { r.reset(e.engine); },
-          py::arg("engine"), "Starts from an engine that was just reset.")
+          "reset", [](sim::LipmRobot& r, const Engine& e) { r.reset(e.engine); }, py::arg("engine"),
+          "Starts from an engine that was just reset.")
       .def(
           "advance", [](sim::LipmRobot& r, const Engine& e) { r.advance(e.engine); },
           py::arg("engine"), "One control period with the engine's output of this frame.")
@@ -134,7 +145,8 @@ void bindPlants(py::module_& m) {
       .def_property_readonly("fall_time",
                              [](const sim::LipmRobot& r) { return r.plant().fallTime(); })
       .def_property_readonly(
-          "fall_reason", [](const sim::LipmRobot& r) { return lipmFallReason(r.plant().fallReason()); })
+          "fall_reason",
+          [](const sim::LipmRobot& r) { return lipmFallReason(r.plant().fallReason()); })
       .def_property_readonly("support_polygon", [](const sim::LipmRobot& r) {
         const auto polygon = r.supportPolygon();
         Eigen::MatrixX2d vertices(static_cast<Eigen::Index>(polygon.size()), 2);
@@ -151,8 +163,8 @@ void bindPlants(py::module_& m) {
                             "The Nao in MuJoCo: reset(engine.standing_pose()), then per frame "
                             "sim.step(engine.step(request, sim.sensors())).")
       .def(py::init(&makeNaoSimulation), py::arg("robot") = py::none(),
-           py::arg("profile") = "stiff", py::arg("seed") = 1,
-           py::arg("delay_frames") = py::none(), py::arg("pushes") = std::vector<std::vector<double>>{},
+           py::arg("profile") = "stiff", py::arg("seed") = 1, py::arg("delay_frames") = py::none(),
+           py::arg("pushes") = std::vector<std::vector<double>>{},
            "profile: stiff, real_nao or simrobot2016; delay_frames: None is the profile's; "
            "pushes: force pulses on the torso (time, fx, fy[, duration]).")
       .def("reset", &NaoSimulation::reset, py::arg("joint_angles"),
@@ -175,9 +187,8 @@ void bindPlants(py::module_& m) {
       .def_property_readonly("sole_force", [](const NaoSimulation& s) { return s.soleForce(); })
       .def_property_readonly("fallen", &NaoSimulation::fallen)
       .def_property_readonly("fall_time", &NaoSimulation::fallTime)
-      .def_property_readonly("fall_reason", [](const NaoSimulation& s) {
-        return mujocoFallReason(s.fallReason());
-      })
+      .def_property_readonly(
+          "fall_reason", [](const NaoSimulation& s) { return mujocoFallReason(s.fallReason()); })
       .def_property_readonly("fall_body", &NaoSimulation::fallBody);
 #else
   m.attr("HAVE_MUJOCO") = false;

@@ -8,17 +8,18 @@ if(rstep_pytest_missing)
   return()
 endif()
 
-# test name, file, labels besides `python` (unit: under a second).
+# test name, file, labels besides `python`, comma-separated (unit: under a second).
 set(rstep_python_tests
   PythonGains test_gains.py unit
   PythonEngine test_engine.py scenario
-  PythonWalk test_walk.py "scenario;cli"
+  PythonWalk test_walk.py scenario,cli
   PythonEnvelope test_envelope.py scenario
   PythonMujoco test_mujoco.py mujoco
   PythonExamples test_examples.py scenario
   PythonReadme test_readme.py scenario)
 while(rstep_python_tests)
   list(POP_FRONT rstep_python_tests name file labels)
+  string(REPLACE "," ";" labels "${labels}")
   add_test(NAME ${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/${file})

@@ -24,7 +24,9 @@ def walk_by_hand(duration, speed=(0.1, 0.0, 0.0), start=0.5, pushes=(), paramete
 
 def test_a_loop_in_python_is_the_library_walk():
     push = (1.5, 20.0, 0.0, 0.1)
-    engine, robot, angles, signals = walk_by_hand(3.0, pushes=[push])
+    # rstep walk's sensor delay: none (the plant's and the one the engine compensates).
+    engine, robot, angles, signals = walk_by_hand(3.0, pushes=[push],
+                                                  parameters={"sensors": {"delay_frames": 0}})
     log = rstep.walk(duration=3.0, pushes=[push])["log"]
     assert angles.shape == (300, len(rstep.JOINT_NAMES))
     for j, name in enumerate(rstep.JOINT_NAMES):
