@@ -41,6 +41,25 @@ std::filesystem::path defaultParameterFile(bool mujoco) {
   return mujoco ? shippedFile("engine/mujoco.yaml") : std::filesystem::path();
 }
 
+/// The value of run() (a long run: the GIL released while it goes), or a ValueError.
+template <class Run>
+auto released(Run&& run) {
+  auto result = [&] {
+    py::gil_scoped_release release;
+    return run();
+  }();
+  return valueOr(std::move(result));
+}
+
+/// The LIPM's measurement noise has no meaning on the MuJoCo Nao.
+void refuseLipmNoise(double com_noise, double zmp_noise) {
+  if (com_noise != 0 || zmp_noise != 0) {
+    throw py::value_error(
+        "com_noise and zmp_noise are the LIPM plant's: with plant='mujoco' use the profile's "
+        "sensor noise");
+  }
+}
+
 py::dict columnsDict(const std::vector<ex::Column>& columns) {
   py::dict log;
   for (const ex::Column& c : columns) {
@@ -93,21 +112,14 @@ py::dict walk(const std::string& plant, const Eigen::Vector3d& speed, double dur
   EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(mujoco));
   py::dict out;
   if (!mujoco) {
-    Expected<ex::WalkResult> result = Error{};
-    {
-      py::gil_scoped_release release;
-      result = ex::runLipmWalk(description, p, options);
-    }
-    const ex::WalkResult r = valueOr(std::move(result));
+    const ex::WalkResult r = released([&] { return ex::runLipmWalk(description, p, options); });
     out["summary"] = fromJson(ex::walkSummaryJson(r));
     out["log"] = columnsDict(ex::walkLogColumns(r));
     out["footsteps"] = footstepsList(r.footsteps);
     return out;
   }
 #ifdef RSTEP_HAVE_MUJOCO
-  if (com_noise != 0 || zmp_noise != 0) {
-    throw py::value_error("com_noise and zmp_noise are the LIPM plant's: not with plant='mujoco'");
-  }
+  refuseLipmNoise(com_noise, zmp_noise);
   ex::MujocoWalkOptions m;
   m.speed = speed;
   m.duration = duration;
@@ -128,12 +140,7 @@ py::dict walk(const std::string& plant, const Eigen::Vector3d& speed, double dur
     m.delay_frames = delay;
   }
   m.log = log;
-  Expected<ex::MujocoWalkResult> result = Error{};
-  {
-    py::gil_scoped_release release;
-    result = ex::runMujocoWalk(description, p, m);
-  }
-  const ex::MujocoWalkResult r = valueOr(std::move(result));
+  const ex::MujocoWalkResult r = released([&] { return ex::runMujocoWalk(description, p, m); });
   out["summary"] = fromJson(ex::mujocoWalkSummaryJson(r));
   out["log"] = columnsDict(ex::mujocoWalkLogColumns(r));
   out["footsteps"] = footstepsList(r.footsteps);
@@ -190,10 +197,7 @@ py::dict envelope(const std::string& plant_name, const Eigen::Vector3d& speed,
     plant = ex::lipmEnvelopePlant(description, p, walk);
   } else {
 #ifdef RSTEP_HAVE_MUJOCO
-    if (com_noise != 0 || zmp_noise != 0) {
-      throw py::value_error(
-          "com_noise and zmp_noise are the LIPM plant's: not with plant='mujoco'");
-    }
+    refuseLipmNoise(com_noise, zmp_noise);
     ex::MujocoWalkOptions walk;
     if (delay != 0) {
       p.sensors.delay_frames = delay;
@@ -207,12 +211,7 @@ py::dict envelope(const std::string& plant_name, const Eigen::Vector3d& speed,
     plant = ex::mujocoEnvelopePlant(description, p, walk);
 #endif
   }
-  Expected<ex::EnvelopeResult> result = Error{};
-  {
-    py::gil_scoped_release release;
-    result = ex::runEnvelope(plant, options);
-  }
-  const ex::EnvelopeResult r = valueOr(std::move(result));
+  const ex::EnvelopeResult r = released([&] { return ex::runEnvelope(plant, options); });
   py::dict out = fromJson(ex::envelopeJson(r));
   py::list cells;
   for (const ex::EnvelopeCell& c : r.cells) {
@@ -291,12 +290,8 @@ py::dict experiment(const std::string& name, std::optional<int> trials, std::uin
   const EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(true));
   options.parameters_source = "the Python module's parameters";
   raiseIf(ex::validate(options, p));
-  Expected<ex::TrialExperimentResult> result = Error{};
-  {
-    py::gil_scoped_release release;
-    result = ex::runTrialExperiment(description, p, options);
-  }
-  const ex::TrialExperimentResult r = valueOr(std::move(result));
+  const ex::TrialExperimentResult r =
+      released([&] { return ex::runTrialExperiment(description, p, options); });
   py::dict out = fromJson(ex::resultsJson(r));
   py::list list;
   for (const ex::TrialResult& t : r.trials) {
