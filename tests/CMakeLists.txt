@@ -100,14 +100,19 @@ if(RSTEP_BUILD_PYTHON)
 endif()
 
 # The package: the build tree installed into a temporary prefix, tests/consumer built against it
-# with find_package(rstep) and run, and the installed rstep walking from another directory.
+# with find_package(rstep) and run, and the installed rstep walking from another directory (and
+# the installed Python module importing from there).
 if(RSTEP_INSTALL AND TARGET rstep)
   set(consumer_flags)
+  set(consumer_options)
   if(RSTEP_SANITIZE)  # the installed static libraries need the sanitizers' runtime
     set(consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
   endif()
+  if(RSTEP_BUILD_PYTHON)
+    list(APPEND consumer_options -DPYTHON=${Python3_EXECUTABLE})
+  endif()
   add_test(NAME PackageConsumer
-           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} ${consumer_options}
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
                    "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_FLAGS=${consumer_flags}"
                    -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)

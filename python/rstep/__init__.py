@@ -10,6 +10,6 @@ from ._rstep import _set_data_dir
 # Installed (cmake --install, the .deb): <prefix>/lib/python3/dist-packages/rstep, with the
 # robot descriptions and engine parameters in <prefix>/share/rstep. Otherwise the module uses
 # the source tree it was built from.
-_installed = _pathlib.Path(__file__).resolve().parents[3] / "share" / "rstep"
+_installed = _pathlib.Path(__file__).resolve().parents[4] / "share" / "rstep"
 if (_installed / "robots" / "nao_v5.yaml").is_file():
     _set_data_dir(str(_installed))

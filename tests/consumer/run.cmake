@@ -1,7 +1,9 @@
 # The package test (ctest PackageConsumer): installs the build tree into a temporary prefix,
 # builds tests/consumer against it with find_package(rstep), runs it, and runs the installed
-# rstep from another directory on a short walk (the installed data files, not the source tree's).
-# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DGENERATOR=...] [-DCXX_FLAGS=...] -P run.cmake
+# rstep from another directory on a short walk (the installed data files, not the source tree's),
+# and the installed Python module.
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... [-DGENERATOR=...] [-DCXX_FLAGS=...]
+#       [-DPYTHON=...] -P run.cmake
 foreach(variable BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${variable})
     message(FATAL_ERROR "run.cmake: -D${variable}=... is required")
@@ -54,5 +56,18 @@ execute_process(COMMAND ${prefix}/bin/rstep walk --plant lipm --duration 2 --out
                 WORKING_DIRECTORY ${WORK_DIR}/elsewhere RESULT_VARIABLE result)
 if(NOT result EQUAL 0 OR NOT EXISTS ${WORK_DIR}/elsewhere/walk/summary.json)
   message(FATAL_ERROR "installed rstep walk failed (${result})")
+endif()
+
+# The installed Python module (when built: -DPYTHON=the interpreter), from the same directory,
+# with the installed robot description.
+if(DEFINED PYTHON)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/lib/python3/dist-packages
+                  ${PYTHON} -c "import rstep; path = rstep.data_file('robots/nao_v5.yaml'); \
+assert path.startswith('${prefix}/share/rstep/'), path; \
+assert not rstep.walk(duration=2.0)['summary']['fell']"
+                  WORKING_DIRECTORY ${WORK_DIR}/elsewhere RESULT_VARIABLE result)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "the installed Python module failed (${result})")
+  endif()
 endif()
 message(STATUS "rstep consumer: find_package, build, run and installed rstep walk passed")
