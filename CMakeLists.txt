@@ -52,6 +52,9 @@ if(RSTEP_BUILD_APP AND NOT RSTEP_SANITIZE)
   endif()
   if(Python3_FOUND AND pybind11_FOUND)
     set(_rstep_python_found ON)
+  else()
+    message(STATUS "rstep: no Python 3 development files or pybind11 for ${Python3_EXECUTABLE} "
+                   "(python3-dev, python3-pybind11): the Python module is not built")
   endif()
 endif()
 cmake_dependent_option(RSTEP_BUILD_PYTHON

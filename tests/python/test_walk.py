@@ -56,3 +56,17 @@ def test_bad_options_name_themselves():
         rstep.walk(plant="moon")
     with pytest.raises(ValueError, match=r"^walking\.step_duration = 0: "):
         rstep.walk(parameters={"walking": {"step_duration": 0.0}})
+
+
+def test_a_long_walk_releases_the_gil():
+    import threading
+
+    done = {}
+    worker = threading.Thread(target=lambda: done.update(rstep.walk(duration=300.0, log=False)))
+    worker.start()
+    spins = 0
+    while worker.is_alive():  # runs only while the walk does not hold the GIL
+        spins += 1
+    worker.join()
+    assert not done["summary"]["fell"]
+    assert spins > 10000
