@@ -11,12 +11,12 @@ endif()
 # test name, file, labels besides `python`, comma-separated (unit: under a second).
 set(rstep_python_tests
   PythonGains test_gains.py unit
-  PythonEngine test_engine.py scenario
+  PythonEngine test_engine.py scenario,unit
   PythonWalk test_walk.py scenario,cli
   PythonEnvelope test_envelope.py scenario
   PythonMujoco test_mujoco.py mujoco
   PythonExamples test_examples.py scenario
-  PythonReadme test_readme.py scenario)
+  PythonReadme test_readme.py scenario,unit)
 while(rstep_python_tests)
   list(POP_FRONT rstep_python_tests name file labels)
   string(REPLACE "," ";" labels "${labels}")
