@@ -6,8 +6,8 @@ get_filename_component(RSTEP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLU
 # Each test carries its executable's name without "test_" as label (`ctest -L engine_parts`),
 # its group's label and a timeout well above its longest run (the demo: about 70 s in Release,
 # minutes with ASan). Groups: unit (one unit each, fast: `ctest -L unit`), scenario (closed
-# loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package, slow (over
-# 20 s in Release).
+# loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package, python (the
+# Python module, tests/python), slow (over 20 s in Release).
 set(RSTEP_GROUPS_test_core unit)
 set(RSTEP_GROUPS_test_realtime unit)
 set(RSTEP_GROUPS_test_allocation_counter unit)
@@ -94,15 +94,25 @@ foreach(part mpc mujoco mujoco_experiments mpi)
   endif()
 endforeach()
 
+# The Python module (python/): pytest through CTest.
+if(RSTEP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # The package: the build tree installed into a temporary prefix, tests/consumer built against it
-# with find_package(rstep) and run, and the installed rstep walking from another directory.
+# with find_package(rstep) and run, and the installed rstep walking from another directory (and
+# the installed Python module importing from there).
 if(RSTEP_INSTALL AND TARGET rstep)
   set(consumer_flags)
+  set(consumer_options)
   if(RSTEP_SANITIZE)  # the installed static libraries need the sanitizers' runtime
     set(consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
   endif()
+  if(RSTEP_BUILD_PYTHON)
+    list(APPEND consumer_options -DPYTHON=${Python3_EXECUTABLE})
+  endif()
   add_test(NAME PackageConsumer
-           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} ${consumer_options}
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
                    "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_FLAGS=${consumer_flags}"
                    -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
