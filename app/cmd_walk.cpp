@@ -107,13 +107,8 @@ namespace {
 /// `rstep walk --controller mpc`: the MPC baseline on the LIPM plant from the same request and
 /// pushes; the same kinds of outputs (log.csv, summary.json, top and x plots).
 int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
-                      const RobotDescription& robot, const std::string& out) {
-  if (walk.speed.z() != 0) {
-    return fail(app,
-                "--speed vtheta = " + formatValue(walk.speed.z()) +
-                    ": must be 0 with --controller mpc (the MPC walks straight)",
-                kExitUsage);
-  }
+                      const RobotDescription& robot, const std::string& solver,
+                      const std::string& out) {
   if (walk.stop_time >= 0 || walk.delay_frames != 0 || !walk.reactive || !walk.observer ||
       walk.com_noise_std.any() || walk.zmp_noise_std.any() || walk.gyro_noise_std.any()) {
     return fail(app,
@@ -122,7 +117,13 @@ int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
                 kExitUsage);
   }
   mpc::MpcWalkOptions options;
-  options.velocity_world = walk.speed.head<2>();
+  if (solver == "riccati") {
+    options.mpc.solver = mpc::MpcSolver::kRiccati;
+  } else if (solver != "dense") {
+    return fail(app, "--solver = '" + solver + "': must be dense or riccati", kExitUsage);
+  }
+  options.velocity = walk.speed.head<2>();
+  options.yaw_rate = walk.speed.z();
   options.duration = walk.duration;
   options.pushes = walk.pushes;
   options.seed = walk.seed;
@@ -148,6 +149,8 @@ int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
     add("support_" + a, [i](const mpc::MpcWalkFrame& f) { return f.support_world(i); });
     add("next_foot_" + a, [i](const mpc::MpcWalkFrame& f) { return f.next_foot_world(i); });
   }
+  add("support_yaw", [](const mpc::MpcWalkFrame& f) { return f.support_yaw; });
+  add("heading", [](const mpc::MpcWalkFrame& f) { return f.heading; });
   add("solved", [](const mpc::MpcWalkFrame& f) { return f.solved ? 1.0 : 0.0; });
   add("solve_time_us", [](const mpc::MpcWalkFrame& f) { return f.solve_time_s * 1e6; });
   add("stance_changed", [](const mpc::MpcWalkFrame& f) { return f.stance_changed ? 1.0 : 0.0; });
@@ -160,6 +163,7 @@ int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
   ex::JsonObject json;
   json.add("plant", ex::jsonString("lipm"))
       .add("controller", ex::jsonString("mpc"))
+      .add("solver", ex::jsonString(mpc::toString(options.mpc.solver)))
       .add("fell", s.fell ? "true" : "false")
       .add("fall_time", s.fell ? ex::jsonNumber(s.fall_time) : "null")
       .add("duration", frames.empty() ? 0.0 : frames.back().time + options.plant.dt)
@@ -399,6 +403,7 @@ Command addWalkCommand(CLI::App& parent) {
   struct Options {
     std::string plant = "lipm";
     std::string controller = "preview";
+    std::string solver = "dense";
     std::string speed = "0.1,0,0";
     double duration = 10.0;
     double stop = -1.0;
@@ -427,8 +432,13 @@ Command addWalkCommand(CLI::App& parent) {
 #endif
   app->add_option("--controller", o->controller,
                   "preview (the walking engine) or mpc (the MPC baseline with automatic footstep "
-                  "placement, straight walking, docs/mpc.md)")
+                  "placement, docs/mpc.md)")
       ->capture_default_str();
+  CLI::Option* solver =
+      app->add_option("--solver", o->solver,
+                      "with --controller mpc: its QP solver, dense (active set) or riccati "
+                      "(structured interior point)")
+          ->capture_default_str();
   app->add_option("--speed", o->speed, "request vx,vy,vtheta (m/s, m/s, rad/s), robot frame")
       ->capture_default_str()
       ->type_name("VX,VY,VT");
@@ -488,7 +498,7 @@ Command addWalkCommand(CLI::App& parent) {
   addMujocoModelOptions(*app, mf.profile, mf.noise, mf.torque_scale, false);
 #endif
   return {
-      app, [app, o, delay]() -> int {
+      app, [app, o, delay, solver]() -> int {
 #ifdef RSTEP_HAVE_MUJOCO
         const bool mujoco_plant = o->plant == "mujoco";
         if (o->plant != "lipm" && !mujoco_plant) {
@@ -538,13 +548,16 @@ Command addWalkCommand(CLI::App& parent) {
           return fail(*app, "--controller = '" + o->controller + "': must be preview or mpc",
                       kExitUsage);
         }
+        if (o->controller != "mpc" && solver->count() > 0) {
+          return fail(*app, "--solver applies to --controller mpc only", kExitUsage);
+        }
         const fs::path robot_file = o->robot.empty() ? defaultRobotFile() : fs::path(o->robot);
         auto robot = config::loadRobotDescription(robot_file);
         if (!robot) return fail(*app, robot.error(), kExitUsage);
 
         if (o->controller == "mpc") {
 #ifdef RSTEP_HAVE_MPC
-          return runMpcWalkCommand(*app, options, *robot, o->out);
+          return runMpcWalkCommand(*app, options, *robot, o->solver, o->out);
 #else
           return fail(*app, "--controller = 'mpc': this build has no MPC (RSTEP_BUILD_MPC=OFF)",
                       kExitUsage);

@@ -26,6 +26,11 @@ int maxFeetInHorizon(int horizon, double sampling_period, double step_period) {
   return static_cast<int>(std::ceil(horizon * sampling_period / step_period - kTimeEps));
 }
 
+// R(yaw) v, exact (v itself) at yaw 0.
+Eigen::Vector2d rotate(double c, double s, const Eigen::Vector2d& v) {
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
 }  // namespace
 
 const char* toString(SizePolicy policy) noexcept {
@@ -111,6 +116,9 @@ std::optional<Error> validate(const MpcParameters& p) {
   if (p.freeze_samples < 0 || p.freeze_samples > p.horizon) {
     return refuse("freeze_samples", p.freeze_samples, "must be in [0, horizon] (samples)");
   }
+  if (!std::isfinite(p.max_step_yaw) || p.max_step_yaw < 0 || p.max_step_yaw > 1.5) {
+    return refuse("max_step_yaw", p.max_step_yaw, "must be in [0, 1.5] (rad)");
+  }
   if (p.qp.max_iterations < 1) {
     return refuse("qp.max_iterations", p.qp.max_iterations, "must be >= 1");
   }
@@ -195,6 +203,8 @@ HerdtMpc::HerdtMpc(const MpcParameters& parameters)
   zc_.resize(n, 2);
   zmp_lo_.resize(n, 2);
   zmp_hi_.resize(n, 2);
+  rot_.resize(n, 2);
+  vref_.setZero(n, 2);
   e_.resize(n);
   w_.resize(n);
   plan_u_x_.setZero(n);
@@ -208,6 +218,8 @@ void HerdtMpc::reset() noexcept {
   known_.fill(false);
   planned_.fill(false);
   feet_.fill(Eigen::Vector2d::Zero());  // the ring's unknown entries are never read but copied
+  yaw_.fill(0.0);
+  heading_ = heading_time_ = yaw_rate_ = 0;
   initial_left_ = {0.0, p_.lateral_distance};
   initial_right_ = {0.0, -p_.lateral_distance};
   feet_[0] = 0.5 * (initial_left_ + initial_right_);
@@ -227,9 +239,23 @@ int HerdtMpc::phaseAt(double time) const noexcept {
 
 Eigen::Vector2d HerdtMpc::plannedFoot(int phase) const noexcept { return feet_[slot(phase)]; }
 
+double HerdtMpc::plannedYaw(int phase) const noexcept { return yaw_[slot(phase)]; }
+
+std::array<Eigen::Vector2d, 4> Rectangle::corners() const noexcept {
+  std::array<Eigen::Vector2d, 4> c{Eigen::Vector2d(x_min, y_min), Eigen::Vector2d(x_max, y_min),
+                                   Eigen::Vector2d(x_max, y_max), Eigen::Vector2d(x_min, y_max)};
+  if (yaw == 0) return c;  // exactly the bounds
+  const double cy = std::cos(yaw);
+  const double sy = std::sin(yaw);
+  for (Eigen::Vector2d& v : c) v = pivot + rotate(cy, sy, v - pivot);
+  return c;
+}
+
 Rectangle HerdtMpc::footRectangle(int phase, const Eigen::Vector2d& ankle) const noexcept {
   const FootRectangle& f = p_.foot;
   Rectangle r;
+  r.pivot = ankle;
+  r.yaw = phase == 0 ? 0.0 : yaw_[slot(phase)];
   r.x_min = ankle.x() - f.back;
   r.x_max = ankle.x() + f.front;
   if (phase == 0) {  // initial double support: the bounding rectangle of both feet
@@ -251,7 +277,10 @@ SupportRegion HerdtMpc::supportAt(double time) const noexcept {
   const int phase = phaseAt(time);
   SupportRegion r;
   r.current = footRectangle(phase, feet_[slot(phase)]);
-  r.double_support = phase >= 2 && time - phase * p_.step_period < p_.double_support - kTimeEps;
+  // Every step starts with a double support, the first one (phase 1) on the standing feet: the
+  // right foot lifts double_support after the start of phase 1, as a support foot after a
+  // landing (the QP's rows are the single foot's from phase 1's first sample on).
+  r.double_support = phase >= 1 && time - phase * p_.step_period < p_.double_support - kTimeEps;
   r.previous = r.double_support ? footRectangle(phase - 1, feet_[slot(phase - 1)]) : r.current;
   return r;
 }
@@ -269,8 +298,35 @@ int HerdtMpc::variableOf(int phase) const noexcept {
   return phase - first_var_phase_;
 }
 
+// The middle of the reachable polygon of step `phase` relative to the foot before it, in the
+// world frame (M6: rotated by that foot's yaw, moved outward by reachShift).
 Eigen::Vector2d HerdtMpc::reachCentre(int phase) const noexcept {
-  return {reach_centre_.x(), (isLeft(phase) ? 1.0 : -1.0) * reach_centre_.y()};
+  const double before = yaw_[slot(phase - 1)];
+  const Eigen::Vector2d o(reach_centre_.x(),
+                          (isLeft(phase) ? 1.0 : -1.0) * (reach_centre_.y() + reachShift(phase)));
+  return rotate(std::cos(before), std::sin(before), o);
+}
+
+// How far the landing foot of `phase` must move outward (its reachable polygon, in the frame of
+// the foot before it) so that its inner corners keep the clearance they have at equal yaws: a
+// foot yawed by d relative to the support brings its inner edge in by inner (1 - cos d) and its
+// heel (opening) or toe (closing) by back or front times |sin d|. 0 at equal yaws.
+double HerdtMpc::reachShift(int phase) const noexcept {
+  const double d = yaw_[slot(phase)] - yaw_[slot(phase - 1)];
+  if (d == 0) return 0.0;
+  const double m = (isLeft(phase) ? 1.0 : -1.0) * std::sin(d);
+  return p_.foot.inner * (1 - std::cos(d)) + std::max(p_.foot.back * m, -p_.foot.front * m);
+}
+
+// M7: the yaw of every foot not yet landed or frozen is the reference heading at its landing,
+// heading + yaw_rate (landing - time), at most max_step_yaw from the foot before it.
+void HerdtMpc::planYaws(int first, double time) noexcept {
+  for (int ph = first; ph <= phase_ + kMaxFeet + 1; ++ph) {
+    if (known_[slot(ph)]) continue;
+    const double before = yaw_[slot(ph - 1)];
+    const double heading = heading_ + yaw_rate_ * (ph * p_.step_period - time);
+    yaw_[slot(ph)] = std::clamp(heading, before - p_.max_step_yaw, before + p_.max_step_yaw);
+  }
 }
 
 void HerdtMpc::layout(double time) noexcept {
@@ -338,6 +394,12 @@ void HerdtMpc::layout(double time) noexcept {
     }
     zmp_lo_.row(i) << off.x_min + m, off.y_min + m;
     zmp_hi_.row(i) << off.x_max - m, off.y_max - m;
+    // M5 in the support foot's frame; in a double support the frame's yaw slides with lambda
+    // (the rectangle stays within the two soles' hull up to r (1 - cos(dyaw / 2)), r the
+    // sole's half diagonal: 0.8 mm at 0.24 rad, inside zmp_margin).
+    double yaw = now.yaw;
+    if (feet_in_sample == 2) yaw = l * yaw + (1 - l) * (ph - 1 == 0 ? 0.0 : yaw_[slot(ph - 1)]);
+    rot_.row(i) << std::cos(yaw), std::sin(yaw);
   }
   reached_.fill(false);
   for (int i = 0; i < n; ++i) {
@@ -347,8 +409,7 @@ void HerdtMpc::layout(double time) noexcept {
   }
 }
 
-void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
-                     const Eigen::Vector2d& vref) noexcept {
+void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy) noexcept {
   layout(time);
   const int n = p_.horizon;
   const double t_s = p_.sampling_period;
@@ -390,7 +451,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
   }
   h.bottomRightCorner(na, na) = hx;
 
-  // --- Gradient and ZMP rows, per axis.
+  // --- Gradient, per axis.
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Vector3d& s = axis == 0 ? sx : sy;
     const int col = axis * na;
@@ -399,7 +460,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
     e_.noalias() = pm_.pzs * s;
     e_ -= zc_.col(axis);
     w_.noalias() = pm_.pvs * s;
-    w_.array() -= vref(axis);
+    w_ -= vref_.col(axis);
     g.head(n).noalias() = p_.alpha * pm_.pvu.transpose() * w_;
     g.head(n).noalias() += p_.beta * pm_.pzu.transpose() * e_;
     for (int i = 0; i < n; ++i) {
@@ -410,8 +471,7 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
     for (int j = 0; j < nf_; ++j) {
       if (!empty[j]) continue;
       const int ph = first_var_phase_ + j;
-      const double o =
-          axis == 0 ? reach_centre_.x() : (isLeft(ph) ? 1.0 : -1.0) * reach_centre_.y();
+      const double o = reachCentre(ph)(axis);
       if (variableOf(ph - 1) >= 0) {
         g(n + j) -= p_.beta * o;
         g(n + j - 1) += p_.beta * o;
@@ -419,22 +479,40 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
         g(n + j) -= p_.beta * (feet_[slot(ph - 1)](axis) + o);
       }
     }
-    // ZMP rows (M5): lo <= z_i - sum_w w F - zc_i <= hi.
+  }
+
+  // --- ZMP rows (M5) along the axes of the support frame, d = (cos, sin) or (-sin, cos):
+  // lo <= d . (z_i - sum_w w F - zc_i) <= hi. Zero coefficients are skipped, so that at yaw 0
+  // the rows are exactly those of the single axis.
+  {
     auto a = qp_.ineqMatrix();
     auto b = qp_.ineqVector();
+    const Eigen::Vector3d* states[2] = {&sx, &sy};
     for (int i = 0; i < n; ++i) {
-      const double zs = pm_.pzs.row(i).dot(s);
-      const int up = 4 * i + 2 * axis;
-      a.row(up).segment(col, n) = pm_.pzu.row(i);
-      a.row(up + 1).segment(col, n) = -pm_.pzu.row(i);
-      for (int k = 0; k < 2; ++k) {
-        const int j = var_(i, k);
-        if (j < 0) continue;
-        a(up, col + n + j) -= weight_(i, k);
-        a(up + 1, col + n + j) += weight_(i, k);
+      const double c = rot_(i, 0);
+      const double sn = rot_(i, 1);
+      for (int local = 0; local < 2; ++local) {
+        const Eigen::Vector2d d = local == 0 ? Eigen::Vector2d(c, sn) : Eigen::Vector2d(-sn, c);
+        const int up = 4 * i + 2 * local;
+        double dzc = 0;
+        double dzs = 0;
+        for (int axis = 0; axis < 2; ++axis) {
+          if (d(axis) == 0) continue;
+          const int col = axis * na;
+          a.row(up).segment(col, n) += d(axis) * pm_.pzu.row(i);
+          a.row(up + 1).segment(col, n) -= d(axis) * pm_.pzu.row(i);
+          for (int k = 0; k < 2; ++k) {
+            const int j = var_(i, k);
+            if (j < 0) continue;
+            a(up, col + n + j) -= d(axis) * weight_(i, k);
+            a(up + 1, col + n + j) += d(axis) * weight_(i, k);
+          }
+          dzc += d(axis) * zc_(i, axis);
+          dzs += d(axis) * pm_.pzs.row(i).dot(*states[axis]);
+        }
+        b(up) = dzc + zmp_hi_(i, local) - dzs;
+        b(up + 1) = -(dzc + zmp_lo_(i, local)) + dzs;
       }
-      b(up) = zc_(i, axis) + zmp_hi_(i, axis) - zs;
-      b(up + 1) = -(zc_(i, axis) + zmp_lo_(i, axis)) + zs;
     }
   }
 
@@ -445,6 +523,10 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
   for (int j = 0; j < nf_; ++j) {
     const int ph = first_var_phase_ + j;
     const double mirror = isLeft(ph) ? 1.0 : -1.0;
+    const double before = yaw_[slot(ph - 1)];  // M6 in the frame of the foot before
+    const double c = std::cos(before);
+    const double sn = std::sin(before);
+    const double shift = reachShift(ph);
     const int prev = variableOf(ph - 1);
     const bool pinned = known_[slot(ph)];  // only kFixed has pinned variables
     if (pinned) {
@@ -459,11 +541,13 @@ void HerdtMpc::build(double time, const Eigen::Vector3d& sx, const Eigen::Vector
         b(row) = 1.0;  // 0 <= 1: keeps the size; the foot is where it was placed or landed
         continue;
       }
-      const double nx = reach_rows_(e, 0);
-      const double ny = mirror * reach_rows_(e, 1);
+      const Eigen::Vector2d normal =
+          rotate(c, sn, Eigen::Vector2d(reach_rows_(e, 0), mirror * reach_rows_(e, 1)));
+      const double nx = normal.x();
+      const double ny = normal.y();
       a(row, n + j) = nx;
       a(row, na + n + j) = ny;
-      b(row) = reach_rows_(e, 2);
+      b(row) = reach_rows_(e, 2) + shift * reach_rows_(e, 1);
       if (prev >= 0) {
         a(row, n + prev) = -nx;
         a(row, na + n + prev) = -ny;
@@ -511,15 +595,18 @@ void HerdtMpc::mapWarmStart(double time) noexcept {
 
 MpcSolveInfo HerdtMpc::solve(double time, const Eigen::Vector3d& state_x,
                              const Eigen::Vector3d& state_y, const Eigen::Vector2d& velocity_ref,
-                             bool warm) noexcept {
+                             bool warm, double yaw_rate) noexcept {
   MpcSolveInfo info;
   const int ph = phaseAt(time);
   info.stance_changed = started_ && ph != phase_;
+  // M7: the reference heading integrates the yaw rate requests.
+  heading_ += yaw_rate_ * (time - heading_time_);
+  heading_time_ = time;
   while (phase_ < ph) {
     ++phase_;
     if (!planned_[slot(phase_)]) {  // no solve ever placed it: the middle of its reach
-      const Eigen::Vector2d o(reach_centre_.x(), (isLeft(phase_) ? 1.0 : -1.0) * reach_centre_.y());
-      feet_[slot(phase_)] = feet_[slot(phase_ - 1)] + o;
+      planYaws(phase_, time);
+      feet_[slot(phase_)] = feet_[slot(phase_ - 1)] + reachCentre(phase_);
       planned_[slot(phase_)] = true;
     }
     known_[slot(phase_)] = true;  // landed where it was last planned (frozen before)
@@ -535,16 +622,22 @@ MpcSolveInfo HerdtMpc::solve(double time, const Eigen::Vector3d& state_x,
     known_[slot(next)] = true;
   }
   info.next_frozen = known_[slot(next)];
+  yaw_rate_ = std::isfinite(yaw_rate) ? yaw_rate : 0.0;
+  planYaws(phase_ + 1, time);
+  // The reference velocity at each sample: the request rotated by the heading then (M7).
+  for (int i = 0; i < p_.horizon; ++i) {
+    const double heading = heading_ + yaw_rate_ * ((i + 1) * p_.sampling_period);
+    vref_.row(i) = rotate(std::cos(heading), std::sin(heading), velocity_ref).transpose();
+  }
   last_time_ = time;
   last_sx_ = state_x;
   last_sy_ = state_y;
-  last_vref_ = velocity_ref;
   if (p_.solver == MpcSolver::kRiccati) {
-    solveStages(time, state_x, state_y, velocity_ref, info);
+    solveStages(time, state_x, state_y, info);
     return info;
   }
 
-  build(time, state_x, state_y, velocity_ref);
+  build(time, state_x, state_y);
   const int nv = qp_.variables();
   const int me = qp_.equalities();
   const int mi = qp_.inequalities();
@@ -587,8 +680,7 @@ MpcSolveInfo HerdtMpc::solve(double time, const Eigen::Vector3d& state_x,
   return info;
 }
 
-void HerdtMpc::buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
-                           const Eigen::Vector2d& vref) noexcept {
+void HerdtMpc::buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy) noexcept {
   const int n = p_.horizon;
   StageProblem& sp = stage_;
   sp.horizon = n;
@@ -597,7 +689,6 @@ void HerdtMpc::buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
   sp.alpha = p_.alpha;
   sp.beta = p_.beta;
   sp.gamma = p_.gamma;
-  sp.velocity_ref = vref;
   // The foot before the current one (phase 0 has none: its weight is 0 there).
   sp.x0 << sx, sy, feet_[slot(phase_)], feet_[slot(std::max(phase_ - 1, 0))];
   sp.edges = edges_;
@@ -613,19 +704,24 @@ void HerdtMpc::buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
       sp.step[is] = known ? StageStep::kKnownFoot : StageStep::kVariableFoot;
       sp.foot[is] = known || planned_[slot(ph)] ? feet_[slot(ph)] : before + reachCentre(ph);
       sp.mirror[is] = isLeft(ph) ? 1.0 : -1.0;
+      const double yaw = yaw_[slot(ph - 1)];
+      sp.reach_rotation[is] = {std::cos(yaw), std::sin(yaw)};
+      sp.reach_shift[is] = reachShift(ph);
       before = sp.foot[is];
       phase = ph;
     }
     sp.lambda[is] = lambda_(i);
+    sp.velocity_ref[is] = vref_.row(i).transpose();
+    sp.rotation[is] = rot_.row(i).transpose();
     sp.lo[is] = zmp_lo_.row(i).transpose();
     sp.hi[is] = zmp_hi_.row(i).transpose();
   }
 }
 
 void HerdtMpc::solveStages(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
-                           const Eigen::Vector2d& vref, MpcSolveInfo& info) noexcept {
+                           MpcSolveInfo& info) noexcept {
   layout(time);
-  buildStages(sx, sy, vref);
+  buildStages(sx, sy);
   const RiccatiIpmInfo r = ipm_.solve(stage_);
   const int n = p_.horizon;
   info.phase = phase_;
@@ -656,7 +752,7 @@ void HerdtMpc::solveStages(double time, const Eigen::Vector3d& sx, const Eigen::
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Vector3d& s = axis == 0 ? sx : sy;
     for (int i = 0; i < n; ++i) {
-      const double v = pm_.pvs.row(i).dot(s) - vref(axis);
+      const double v = pm_.pvs.row(i).dot(s) - vref_(i, axis);
       const double e = pm_.pzs.row(i).dot(s) - zc_(i, axis);
       constant += 0.5 * (p_.alpha * v * v + p_.beta * e * e);
     }
@@ -674,7 +770,7 @@ void HerdtMpc::solveStages(double time, const Eigen::Vector3d& sx, const Eigen::
 }
 
 const QpProblem& HerdtMpc::denseProblem() noexcept {
-  build(last_time_, last_sx_, last_sy_, last_vref_);
+  build(last_time_, last_sx_, last_sy_);
   return qp_;
 }
 

@@ -37,8 +37,11 @@ std::optional<Error> validate(const MpcWalkOptions& o) {
   if (!std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600) {
     return Error{"walk.duration", formatValue(o.duration), "must be in (0, 3600] (s)"};
   }
-  if (!o.velocity_world.allFinite()) {
-    return Error{"walk.velocity", formatValue(o.velocity_world.norm()), "must be finite (m/s)"};
+  if (!o.velocity.allFinite()) {
+    return Error{"walk.velocity", formatValue(o.velocity.norm()), "must be finite (m/s)"};
+  }
+  if (!std::isfinite(o.yaw_rate)) {
+    return Error{"walk.yaw_rate", formatValue(o.yaw_rate), "must be finite (rad/s)"};
   }
   return std::nullopt;
 }
@@ -89,7 +92,7 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     if (k % solve_every == 0) {
       plantState(sx, sy);
       const auto start = std::chrono::steady_clock::now();
-      const MpcSolveInfo info = mpc.solve(t, sx, sy, o.velocity_world, o.warm_start);
+      const MpcSolveInfo info = mpc.solve(t, sx, sy, o.velocity, o.warm_start, o.yaw_rate);
       f.solve_time_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       f.solved = true;
@@ -109,7 +112,7 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
       Eigen::Vector3d shy;
       plantState(shx, shy);
       const auto start = std::chrono::steady_clock::now();
-      const MpcSolveInfo info = shadow.solve(t, shx, shy, o.velocity_world, o.warm_start);
+      const MpcSolveInfo info = shadow.solve(t, shx, shy, o.velocity, o.warm_start, o.yaw_rate);
       f.shadow_solve_time_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       f.shadow_solved = true;
@@ -119,17 +122,14 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     const int phase = mpc.phaseAt(t);
     while (landed_phase < phase) {
       ++landed_phase;
-      result.footsteps.push_back(
-          {landed_phase * parameters.step_period, landed_phase, mpc.plannedFoot(landed_phase)});
+      result.footsteps.push_back({landed_phase * parameters.step_period, landed_phase,
+                                  mpc.plannedFoot(landed_phase), mpc.plannedYaw(landed_phase)});
     }
     const SupportRegion region = mpc.supportAt(t);
     std::array<Eigen::Vector2d, 8> corners;
     int count = 0;
     for (const Rectangle* r : {&region.current, &region.previous}) {
-      corners[count++] = {r->x_min, r->y_min};
-      corners[count++] = {r->x_max, r->y_min};
-      corners[count++] = {r->x_max, r->y_max};
-      corners[count++] = {r->x_min, r->y_max};
+      for (const Eigen::Vector2d& c : r->corners()) corners[count++] = c;
     }
     std::array<Eigen::Vector2d, 9> hull;  // convexHull needs one more than the input
     const int vertices = rstep::convexHull(corners, hull);
@@ -148,6 +148,8 @@ Expected<MpcWalkResult> runMpcWalk(const MpcWalkOptions& o) {
     f.zmp_world = z0;
     f.support_world = mpc.plannedFoot(phase);
     f.next_foot_world = mpc.plannedFoot(phase + 1);
+    f.support_yaw = phase == 0 ? 0.0 : mpc.plannedYaw(phase);
+    f.heading = mpc.heading();
     plant.advance(z0, z1);
     zmp = z1;
     if (k % solve_every != solve_every - 1) {

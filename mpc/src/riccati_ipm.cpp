@@ -23,24 +23,57 @@ using Input = Eigen::Vector4d;
 
 bool variable(StageStep s) { return s == StageStep::kVariableFoot; }
 
-/// The ZMP-minus-centre functional of axis a at sample i: d_a . x over four state entries.
+/// The ZMP-minus-centre functional along axis a of the support frame at sample i, d_a . x:
+/// four state entries (one world axis) when the frame is the world's, eight when rotated (M7).
 struct ZmpRow {
-  std::array<int, 4> index;
-  std::array<double, 4> value;
+  int count = 4;
+  std::array<int, 8> index;
+  std::array<double, 8> value;
 };
 ZmpRow zmpRow(const StageProblem& p, int i, int axis) {
-  const double l = p.lambda[static_cast<std::size_t>(i)];
-  return {{3 * axis, 3 * axis + 2, kF + axis, kP + axis}, {1.0, -p.h_over_g, -l, -(1.0 - l)}};
+  const auto is = static_cast<std::size_t>(i);
+  const double l = p.lambda[is];
+  const double c = p.rotation[is](0);
+  const double s = p.rotation[is](1);
+  ZmpRow r;
+  if (s == 0 && c == 1) {
+    r.index = {3 * axis, 3 * axis + 2, kF + axis, kP + axis};
+    r.value = {1.0, -p.h_over_g, -l, -(1.0 - l)};
+    return r;
+  }
+  const double d[2] = {axis == 0 ? c : -s, axis == 0 ? s : c};
+  r.count = 8;
+  for (int w = 0; w < 2; ++w) {
+    r.index[4 * w] = 3 * w;
+    r.index[4 * w + 1] = 3 * w + 2;
+    r.index[4 * w + 2] = kF + w;
+    r.index[4 * w + 3] = kP + w;
+    r.value[4 * w] = d[w];
+    r.value[4 * w + 1] = -p.h_over_g * d[w];
+    r.value[4 * w + 2] = -l * d[w];
+    r.value[4 * w + 3] = -(1.0 - l) * d[w];
+  }
+  return r;
 }
 double dot(const ZmpRow& r, const State& x) {
   double v = 0;
-  for (int j = 0; j < 4; ++j) v += r.value[j] * x(r.index[j]);
+  for (int j = 0; j < r.count; ++j) v += r.value[j] * x(r.index[j]);
   return v;
 }
 
-Eigen::Vector2d edgeNormal(const StageProblem& p, int e, double mirror) {
-  return {p.reach[static_cast<std::size_t>(e)](0),
-          mirror * p.reach[static_cast<std::size_t>(e)](1)};
+// The reachability row e of stage k (M6): the left polygon's normal mirrored for a right foot,
+// rotated by the yaw of the foot before; its bound moved outward by the stage's shift.
+Eigen::Vector2d edgeNormal(const StageProblem& p, int e, int k) {
+  const auto ks = static_cast<std::size_t>(k);
+  const Eigen::Vector3d& row = p.reach[static_cast<std::size_t>(e)];
+  const double ny = p.mirror[ks] * row(1);
+  const double c = p.reach_rotation[ks](0);
+  const double s = p.reach_rotation[ks](1);
+  return {c * row(0) - s * ny, s * row(0) + c * ny};
+}
+double edgeBound(const StageProblem& p, int e, int k) {
+  const Eigen::Vector3d& row = p.reach[static_cast<std::size_t>(e)];
+  return row(2) + p.reach_shift[static_cast<std::size_t>(k)] * row(1);
 }
 
 }  // namespace
@@ -50,7 +83,11 @@ void StageProblem::reserve(int n) {
   step.assign(size, StageStep::kNone);
   foot.assign(size, Eigen::Vector2d::Zero());
   mirror.assign(size, 1.0);
+  reach_rotation.assign(size, Eigen::Vector2d(1.0, 0.0));
+  reach_shift.assign(size, 0.0);
   lambda.assign(size, 1.0);
+  velocity_ref.assign(size, Eigen::Vector2d::Zero());
+  rotation.assign(size, Eigen::Vector2d(1.0, 0.0));
   lo.assign(size, Eigen::Vector2d::Zero());
   hi.assign(size, Eigen::Vector2d::Zero());
 }
@@ -181,8 +218,7 @@ void RiccatiIpm::residuals(const StageProblem& p) noexcept {
     Rows& r = reach_[ks];
     const Eigen::Vector2d d = u_[ks].tail<2>() - x_[ks].segment<2>(kF);
     for (int e = 0; e < p.edges; ++e) {
-      r.rp(e) =
-          edgeNormal(p, e, p.mirror[ks]).dot(d) + r.s(e) - p.reach[static_cast<std::size_t>(e)](2);
+      r.rp(e) = edgeNormal(p, e, k).dot(d) + r.s(e) - edgeBound(p, e, k);
     }
   }
 }
@@ -204,11 +240,12 @@ void RiccatiIpm::stageGradient(const StageProblem& p, int k, bool use_eta, State
     const State& x = x_[ks];
     const Rows& rows = zmp_[static_cast<std::size_t>(i)];
     for (int a = 0; a < 2; ++a) {
-      q(3 * a + 1) += p.alpha * (x(3 * a + 1) - p.velocity_ref(a));
+      q(3 * a + 1) += p.alpha * (x(3 * a + 1) - p.velocity_ref[static_cast<std::size_t>(i)](a));
+      // beta/2 |z - m|^2 = beta/2 sum_a (d_a . x)^2: the rotation leaves the cost unchanged.
       const ZmpRow row = zmpRow(p, i, a);
       const double c =
           p.beta * dot(row, x) + coefficient(rows, 2 * a) - coefficient(rows, 2 * a + 1);
-      for (int j = 0; j < 4; ++j) q(row.index[j]) += c * row.value[j];
+      for (int j = 0; j < row.count; ++j) q(row.index[j]) += c * row.value[j];
     }
   }
   if (k < n_) {
@@ -217,7 +254,7 @@ void RiccatiIpm::stageGradient(const StageProblem& p, int k, bool use_eta, State
     if (variable(p.step[ks])) {
       const Rows& rows = reach_[ks];
       for (int e = 0; e < p.edges; ++e) {
-        const Eigen::Vector2d g = coefficient(rows, e) * edgeNormal(p, e, p.mirror[ks]);
+        const Eigen::Vector2d g = coefficient(rows, e) * edgeNormal(p, e, k);
         r.tail<2>() += g;
         q.segment<2>(kF) -= g;
       }
@@ -250,7 +287,7 @@ double RiccatiIpm::cost(const StageProblem& p) const noexcept {
   for (int k = 1; k <= n_; ++k) {
     const State& x = x_[static_cast<std::size_t>(k)];
     for (int a = 0; a < 2; ++a) {
-      const double v = x(3 * a + 1) - p.velocity_ref(a);
+      const double v = x(3 * a + 1) - p.velocity_ref[static_cast<std::size_t>(k - 1)](a);
       const double z = zmpValue(p, k - 1, a, x);
       j += 0.5 * (p.alpha * v * v + p.beta * z * z);
     }
@@ -300,8 +337,10 @@ void addStateHessian(const StageProblem& p, int i, const Eigen::Matrix<double, 8
     q(3 * a + 1, 3 * a + 1) += p.alpha;
     const double w = p.beta + l(2 * a) / s(2 * a) + l(2 * a + 1) / s(2 * a + 1);
     const ZmpRow row = zmpRow(p, i, a);
-    for (int u = 0; u < 4; ++u) {
-      for (int v = 0; v < 4; ++v) q(row.index[u], row.index[v]) += w * row.value[u] * row.value[v];
+    for (int u = 0; u < row.count; ++u) {
+      for (int v = 0; v < row.count; ++v) {
+        q(row.index[u], row.index[v]) += w * row.value[u] * row.value[v];
+      }
     }
   }
 }
@@ -344,7 +383,7 @@ bool RiccatiIpm::factorStage(const StageProblem& p, int k, const Mat10& next, Ma
     rbar.row(3) = pb.row(kF + 1);
     const Rows& rows = reach_[ks];
     for (int e = 0; e < p.edges; ++e) {
-      const Eigen::Vector2d g = edgeNormal(p, e, p.mirror[ks]);
+      const Eigen::Vector2d g = edgeNormal(p, e, k);
       reach_h.noalias() += (rows.l(e) / rows.s(e)) * g * g.transpose();
     }
     rbar.template bottomRightCorner<2, 2>() += reach_h;
@@ -446,7 +485,7 @@ void RiccatiIpm::solveNewton(const StageProblem& p) noexcept {
     Rows& rows = reach_[ks];
     const Eigen::Vector2d d = du_[ks].tail<2>() - dx_[ks].segment<2>(kF);
     for (int e = 0; e < p.edges; ++e) {
-      rows.ds(e) = -rows.rp(e) - edgeNormal(p, e, p.mirror[ks]).dot(d);
+      rows.ds(e) = -rows.rp(e) - edgeNormal(p, e, k).dot(d);
       rows.dl(e) = (-rows.rc(e) - rows.l(e) * rows.ds(e)) / rows.s(e);
     }
   }

@@ -121,7 +121,7 @@ Expected<TimingSeries> mpcSeries(const TimingOptions& o, const MpcConfiguration&
   w.solve_period = c.solve_period;
   w.shadow_solve_period = c.shadow_period;
   w.warm_start = c.warm;
-  w.velocity_world = o.velocity_world;
+  w.velocity = o.velocity_world;
   w.pushes = o.pushes;
   w.seed = o.seed;
   w.duration = o.duration;

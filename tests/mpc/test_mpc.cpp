@@ -5,12 +5,16 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <iostream>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "ipopt_reference.hpp"
 #include "qp_test_support.hpp"
+#include "rstep/core/common/polygon.hpp"
 #include "rstep/mpc/herdt_mpc.hpp"
 #include "rstep/mpc/mpc_walk.hpp"
 #include "sanitizer.hpp"
@@ -88,6 +92,9 @@ TEST(MpcParameters, BadValuesNameTheParameter) {
   p.foot.front = 0;
   EXPECT_EQ(message(p).rfind("mpc.foot.front", 0), 0u) << message(p);
   p = {};
+  p.max_step_yaw = -0.1;
+  EXPECT_EQ(message(p).rfind("mpc.max_step_yaw = -0.1:", 0), 0u) << message(p);
+  p = {};
   p.previewed_steps = 1;  // 1.6 s of horizon reach 2 steps of 0.8 s
   EXPECT_EQ(message(p).rfind("mpc.previewed_steps = 1:", 0), 0u) << message(p);
   p = {};
@@ -103,7 +110,7 @@ TEST(MpcParameters, BadValuesNameTheParameter) {
 
 MpcWalkOptions walkOptions() {
   MpcWalkOptions o;
-  o.velocity_world = {0.1, 0.0};
+  o.velocity = {0.1, 0.0};
   o.duration = 6.0;
   return o;
 }
@@ -251,6 +258,147 @@ TEST(MpcQp, MatchesIpoptOnRealInstances) {
     }
   }
   EXPECT_EQ(instances, 300);
+}
+
+// The sole of a footstep (left for odd phases) around its ankle, rotated by its yaw [m, world].
+std::array<Eigen::Vector2d, 4> sole(const FootRectangle& f, int phase, const Eigen::Vector2d& ankle,
+                                    double yaw) {
+  const bool left = phase % 2 == 1;
+  Rectangle r{ankle.x() - f.back,
+              ankle.x() + f.front,
+              ankle.y() - (left ? f.inner : f.outer),
+              ankle.y() + (left ? f.outer : f.inner),
+              yaw,
+              ankle};
+  return r.corners();
+}
+
+// Separating axis test of two rectangles: true if their interiors overlap.
+bool overlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
+  for (const auto* poly : {&a, &b}) {
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector2d edge = (*poly)[e + 1] - (*poly)[e];
+      const Eigen::Vector2d n(-edge.y(), edge.x());
+      double a_lo = 1e9, a_hi = -1e9, b_lo = 1e9, b_hi = -1e9;
+      for (const Eigen::Vector2d& p : a) {
+        a_lo = std::min(a_lo, n.dot(p));
+        a_hi = std::max(a_hi, n.dot(p));
+      }
+      for (const Eigen::Vector2d& p : b) {
+        b_lo = std::min(b_lo, n.dot(p));
+        b_hi = std::max(b_hi, n.dot(p));
+      }
+      if (a_hi <= b_lo || b_hi <= a_lo) return false;
+    }
+  }
+  return true;
+}
+
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+// Turning (M7): the requests of the preview engine's turning walks, forward and in place, both
+// solvers. The feet take the reference heading at their landings, the walk's direction follows
+// the heading, the soles of consecutive feet never overlap, and the commanded ZMP stays in the
+// rotated soles (their hull in double support), checked here from the footsteps themselves.
+TEST(MpcWalk, TurnsWithTheYawRequest) {
+  struct Request {
+    Eigen::Vector2d v;
+    double yaw_rate;
+  };
+  for (const Request& q :
+       {Request{{0.05, 0.0}, 0.3}, Request{{0.0, 0.0}, 0.3}, Request{{0.05, 0.0}, -0.3}}) {
+    for (const MpcSolver solver : {MpcSolver::kDense, MpcSolver::kRiccati}) {
+      MpcWalkOptions o;
+      o.velocity = q.v;
+      o.yaw_rate = q.yaw_rate;
+      o.duration = 8.0;
+      o.mpc.solver = solver;
+      const std::string what = std::string(toString(solver)) + " v " + std::to_string(q.v.x()) +
+                               " yaw rate " + std::to_string(q.yaw_rate);
+      const auto r = runMpcWalk(o);
+      ASSERT_TRUE(r.hasValue()) << r.error().message();
+      const MpcWalkSummary& s = r->summary;
+      EXPECT_FALSE(s.fell) << what;
+      EXPECT_EQ(s.failed_solves, 0) << what;
+      EXPECT_LT(s.max_zmp_violation, 1e-9) << what;
+      ASSERT_EQ(s.steps, 8) << what;
+      const FootRectangle& f = o.mpc.foot;
+      // Heading: each foot lands with the reference heading at its landing, yaw rate x time
+      // (0.24 rad per step, below max_step_yaw, so never clamped); after 7.2 s that is 2.16 rad.
+      for (const MpcFootstep& step : r->footsteps) {
+        EXPECT_NEAR(step.yaw, q.yaw_rate * step.time, 1e-9) << what << " step " << step.phase;
+      }
+      const MpcFootstep& last = r->footsteps.back();
+      EXPECT_NEAR(last.yaw, q.yaw_rate * 7.2, 1e-9) << what;
+      for (std::size_t k = 1; k < r->footsteps.size(); ++k) {
+        const MpcFootstep& a = r->footsteps[k - 1];
+        const MpcFootstep& b = r->footsteps[k];
+        EXPECT_FALSE(
+            overlap(sole(f, a.phase, a.ankle_world, a.yaw), sole(f, b.phase, b.ankle_world, b.yaw)))
+            << what << " steps " << a.phase << ", " << b.phase;
+        // In the frame of the support foot the new one lands on its own side.
+        const Eigen::Vector2d d = b.ankle_world - a.ankle_world;
+        const double lateral = -std::sin(a.yaw) * d.x() + std::cos(a.yaw) * d.y();
+        EXPECT_GE((b.phase % 2 == 1 ? lateral : -lateral), 0.09 - 1e-9) << what;
+      }
+      // The walk's direction: over the last gait cycle (two steps, 6.39-7.99 s) the mean
+      // velocity of an arc points along the heading at its middle, 7.19 s, and its chord is
+      // shorter than the arc (0.0496 m/s at 0.05 m/s). The walk lags the heading by less than
+      // one step's yaw (0.24 rad): a foot keeps the heading of its landing for its whole step
+      // and the next one's reachable polygon is in its frame.
+      if (q.v.norm() > 0) {
+        const Eigen::Vector2d v = s.mean_velocity_world;
+        EXPECT_NEAR(v.norm(), q.v.norm(), 0.01) << what;
+        const double lag =
+            wrap(q.yaw_rate * 7.19 - std::atan2(v.y(), v.x())) * (q.yaw_rate > 0 ? 1.0 : -1.0);
+        EXPECT_GE(lag, 0.0) << what;
+        EXPECT_LE(lag, std::abs(q.yaw_rate) * o.mpc.step_period) << what;
+      } else {
+        EXPECT_LT(s.mean_velocity_world.norm(), 0.01) << what;
+        EXPECT_LT(r->frames.back().com_world.norm(), 0.1) << what;  // turns on the spot
+      }
+      // The ZMP in the rotated soles of the footsteps (the support foot, and the one before it
+      // during the double support after a landing), independently of the MPC's own region.
+      double outside = 0;
+      for (const MpcWalkFrame& frame : r->frames) {
+        const int phase = static_cast<int>(std::floor(frame.time / o.mpc.step_period + 1e-9));
+        std::array<Eigen::Vector2d, 12> corners;  // up to three soles
+        int count = 0;
+        const bool double_support =
+            phase >= 1 && frame.time - phase * o.mpc.step_period < o.mpc.double_support - 1e-9;
+        if (phase == 0 || (phase == 1 && double_support)) {  // standing: both initial feet
+          const Eigen::Vector2d left(0.0, o.mpc.lateral_distance);
+          for (const auto& c : sole(f, 1, left, 0.0))
+            corners[static_cast<std::size_t>(count++)] = c;
+          for (const auto& c : sole(f, 2, -left, 0.0))
+            corners[static_cast<std::size_t>(count++)] = c;
+        }
+        // Phase 1's foot is the initial left one.
+        const auto footstep = [&](int ph) {
+          return ph == 1 ? MpcFootstep{0.0, 1, {0.0, o.mpc.lateral_distance}, 0.0}
+                         : r->footsteps[static_cast<std::size_t>(ph - 2)];
+        };
+        const MpcFootstep now = footstep(std::max(phase, 1));
+        for (const Eigen::Vector2d& c : sole(f, now.phase, now.ankle_world, now.yaw)) {
+          if (phase > 0) corners[static_cast<std::size_t>(count++)] = c;
+        }
+        if (phase >= 2 && double_support) {
+          const MpcFootstep before = footstep(phase - 1);
+          for (const Eigen::Vector2d& c : sole(f, before.phase, before.ankle_world, before.yaw)) {
+            corners[static_cast<std::size_t>(count++)] = c;
+          }
+        }
+        std::array<Eigen::Vector2d, 13> hull;
+        const int n = convexHull(std::span<const Eigen::Vector2d>(corners.data(), count), hull);
+        const double d =
+            distanceOutside(std::span<const Eigen::Vector2d>(hull.data(), n), frame.zmp_world);
+        outside = std::max(outside, d);
+      }
+      EXPECT_LT(outside, 1e-9) << what;
+      std::cout << what << ": mean velocity " << s.mean_velocity_world.transpose() << ", last yaw "
+                << last.yaw << ", ZMP outside " << outside << "\n";
+    }
+  }
 }
 
 }  // namespace

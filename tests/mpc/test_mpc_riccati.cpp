@@ -43,8 +43,10 @@ Eigen::VectorXd plannedZmp(const HerdtMpc& mpc, const Eigen::VectorXd& v, const 
 }
 
 /// Walks the Riccati MPC along its own plan (pushed now and then) and compares every instance
-/// with the dense solver, every `ipopt_every`-th also with Ipopt.
-Agreement compareAlongWalk(MpcParameters p, int solves, int ipopt_every, bool turn_back) {
+/// with the dense solver, every `ipopt_every`-th also with Ipopt. `yaw_rate` [rad/s]: turning
+/// (rotated ZMP and reachability rows, M7).
+Agreement compareAlongWalk(MpcParameters p, int solves, int ipopt_every, bool turn_back,
+                           double yaw_rate = 0) {
   p.solver = MpcSolver::kRiccati;
   HerdtMpc mpc = HerdtMpc::create(p).value();
   QpSolver dense(p.qp);
@@ -59,7 +61,7 @@ Agreement compareAlongWalk(MpcParameters p, int solves, int ipopt_every, bool tu
     const double t = k * t_s;
     const Eigen::Vector2d vref =
         turn_back && t > 2.0 ? Eigen::Vector2d(-0.05, 0.05) : Eigen::Vector2d(0.1, 0.0);
-    const MpcSolveInfo info = mpc.solve(t, sx, sy, vref, true);
+    const MpcSolveInfo info = mpc.solve(t, sx, sy, vref, true, yaw_rate);
     const std::string what = std::string(toString(p.size_policy)) + " T=" + std::to_string(t_s) +
                              " solve " + std::to_string(k);
     EXPECT_EQ(info.qp.status, QpStatus::kOptimal) << what;
@@ -145,6 +147,27 @@ TEST(RiccatiMpc, MatchesDenseAndIpoptAt100Hz) {
   }
 }
 
+// Turning at 0.3 rad/s (0.24 rad per step): the rotated rows, the rotated and shifted reachable
+// polygons and the sliding frame of the double support (at 100 Hz) give the same optimum. At
+// 10 Hz 4.5 s (five stance changes): later the kicked open-loop walk falls (cost 5e5), where
+// the interior point stops with kNotConvex.
+TEST(RiccatiMpc, MatchesDenseAndIpoptTurning) {
+  for (const SizePolicy policy : {SizePolicy::kFixed, SizePolicy::kVarying}) {
+    MpcParameters p;
+    p.size_policy = policy;
+    const Agreement a = compareAlongWalk(p, 45, test::ipoptEvery(), true, -0.3);
+    EXPECT_EQ(a.instances, 45);
+    expectAgreement(a, std::string("turning 10 Hz ") + toString(policy));
+  }
+  MpcParameters p;
+  p.sampling_period = 0.01;
+  p.horizon = 160;
+  const int solves = test::kSanitized ? 20 : 180;  // 1.8 s: two stance changes
+  const Agreement a = compareAlongWalk(p, solves, test::kSanitized ? 0 : 90, false, -0.3);
+  EXPECT_EQ(a.instances, solves);
+  expectAgreement(a, "turning 100 Hz fixed");
+}
+
 TEST(RiccatiMpc, ParametersNameTheIpmSettings) {
   MpcParameters p;
   p.ipm.max_iterations = 0;
@@ -159,7 +182,7 @@ TEST(RiccatiMpc, ParametersNameTheIpmSettings) {
 
 TEST(RiccatiMpc, WalksTheLipmPlantAt100Hz) {
   MpcWalkOptions o;
-  o.velocity_world = {0.1, 0.0};
+  o.velocity = {0.1, 0.0};
   o.duration = test::kSanitized ? 1.0 : 6.0;
   o.mpc.sampling_period = 0.01;
   o.mpc.horizon = 160;

@@ -66,7 +66,17 @@ TEST(TimingExperiment, RunsTheStructured100HzMpc) {
   EXPECT_EQ(structured->failed_solves, 0);
   EXPECT_EQ(structured->stats.samples, 100);
   EXPECT_EQ(structured->variables, 324);
-  EXPECT_NE(timingJson(*r).find("\"mpc_100hz_structured\""), std::string::npos);
+  // timing.json maps it to the keys of the other configurations; timing.md has its row.
+  const std::string json = timingJson(*r);
+  const std::size_t at = json.find("\"mpc_100hz_structured\"");
+  ASSERT_NE(at, std::string::npos) << json;
+  const std::string entry = json.substr(at, json.find('}', at) - at);
+  for (const char* key : {"\"mean_us\"", "\"median_us\"", "\"p99_us\"", "\"max_us\"",
+                          "\"stance_change_max_us\"", "\"samples\""}) {
+    EXPECT_NE(entry.find(key), std::string::npos) << key << "\n" << entry;
+  }
+  EXPECT_NE(timingTable(*r).find("| mpc_100hz_structured | 324 x "), std::string::npos)
+      << timingTable(*r);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Linear MPC with automatic footstep placement (Herdt, Perrin, Wieber et al., "Online walking
 // motion generation with automatic foot step placement", Advanced Robotics 24, 2010), the
 // baseline of the paper's timing comparison (section VI-B). docs/mpc.md states the formulation,
-// every parameter and what is simplified; M1-M6 are its equation tags.
+// every parameter and what is simplified; M1-M7 are its equation tags.
 //
 // Per horizontal axis, the CoM state xh = (c, c', c'') [m, m/s, m/s^2] is driven by the jerk u
 // [m/s^3], held over each sampling period T (M1), the ZMP is z = c - (h/g) c''
@@ -18,13 +18,19 @@
 //
 // with Zc the known support foot at each sample (0 where a future foot supports) and S the
 // N x nf selection of the future foot supporting each sample. Constraints: the ZMP at each
-// sample inside the support foot's rectangle minus a margin (4 rows per sample, M5,
-// yaw fixed to 0), and each future foot inside the reachable polygon of the foot before it
-// (one row per polygon edge, M6); the next foot is frozen (not optimised) once it
+// sample inside the support foot's rectangle minus a margin, in the foot's frame (4 rows per
+// sample, M5), and each future foot inside the reachable polygon of the foot before it, in that
+// foot's frame (one row per polygon edge, M6); the next foot is frozen (not optimised) once it
 // lands within freeze_samples samples.
 //
-// Simplifications (docs/mpc.md): straight walking (all feet at yaw 0, so the polygons are
-// axis-aligned rectangles and the problem is linear); the double support is a rectangle that
+// Turning (M7, as Herdt et al.): the yaw of every future foot is decided before the QP, from the
+// yaw rate request (the reference heading at its landing time, at most max_step_yaw from the
+// foot before it), so the rotations of M5 and M6 are known numbers and the QP stays linear; the
+// reference velocity is given in the heading frame and rotated by the reference heading at each
+// sample. At yaw rate 0 every rotation is the identity and the problem is the straight one.
+//
+// Simplifications (docs/mpc.md): the feet's yaws are not optimised; the double support is a
+// rectangle that
 // slides from the previous foot to the new one (see double_support), the first step's is the
 // bounding rectangle of both feet; the gait timing is fixed (step_period), as in Herdt et al.;
 // a sample at a landing time belongs to the step that ends there.
@@ -105,6 +111,8 @@ struct MpcParameters {
   /// T = 0.1 s and 0.1 s it only acts between samples (the plant's fall test uses the hull).
   double double_support = 0.1;
   int freeze_samples = 2;  ///< freeze the next foot when it lands within this many samples
+  /// Largest yaw of a foot relative to the foot before it [rad], in [0, 1.5] (M7).
+  double max_step_yaw = 0.5;
   QpSettings qp{};
   MpcSolver solver = MpcSolver::kDense;
   RiccatiIpmSettings ipm{};  ///< kRiccati only
@@ -123,9 +131,14 @@ PredictionMatrices predictionMatrices(int horizon, double sampling_period, doubl
 /// T = duration).
 Eigen::Vector3d integrateJerk(const Eigen::Vector3d& state, double jerk, double duration) noexcept;
 
-/// An axis-aligned rectangle in the world frame [m].
+/// A rectangle [m]: the bounds in the world frame rotated by `yaw` [rad] about `pivot` [m, world]
+/// (a foot's sole: the pivot is its ankle).
 struct Rectangle {
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+  double yaw = 0;
+  Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
+  /// The corners in the world frame, counter-clockwise from (x_min, y_min).
+  [[nodiscard]] std::array<Eigen::Vector2d, 4> corners() const noexcept;
 };
 
 /// Where the ZMP may be at a time: the support foot's rectangle, and during a double support
@@ -161,11 +174,13 @@ class HerdtMpc {
   void reset() noexcept;
 
   /// Solves the MPC at `time` [s since reset, non-decreasing] for the CoM states (x and y
-  /// axes, each (c, c', c'')) and the reference CoM velocity [m/s, world]. `warm`: start from
-  /// the previous active set (mapped onto this problem; ignored by kVarying when the size
-  /// changed). On a status other than kOptimal the previous plan is kept.
+  /// axes, world frame, each (c, c', c'')), the reference CoM velocity [m/s] in the heading
+  /// frame (the world frame rotated by heading(); the world frame while no yaw rate was
+  /// requested) and the yaw rate request [rad/s] (M7). `warm`: start from the previous active
+  /// set (mapped onto this problem; ignored by kVarying when the size changed). On a status
+  /// other than kOptimal the previous plan is kept.
   MpcSolveInfo solve(double time, const Eigen::Vector3d& state_x, const Eigen::Vector3d& state_y,
-                     const Eigen::Vector2d& velocity_ref_world, bool warm) noexcept;
+                     const Eigen::Vector2d& velocity_ref, bool warm, double yaw_rate = 0) noexcept;
 
   /// The jerk (x, y) [m/s^3] of the last good plan at `time` (held per sample; 0 past it).
   [[nodiscard]] Eigen::Vector2d jerkAt(double time) const noexcept;
@@ -175,6 +190,10 @@ class HerdtMpc {
   /// initial stance's centre for phase 0.
   [[nodiscard]] Eigen::Vector2d plannedFoot(int phase) const noexcept;
   [[nodiscard]] int phaseAt(double time) const noexcept;
+  /// The yaw of the foot of step `phase` [rad, world] (decided at the last solve if not landed).
+  [[nodiscard]] double plannedYaw(int phase) const noexcept;
+  /// The reference heading at the last solve [rad, world]: the integral of the yaw rate requests.
+  [[nodiscard]] double heading() const noexcept { return heading_; }
   /// Ankle of the support foot of the current step [m, world].
   [[nodiscard]] Eigen::Vector2d supportFoot() const noexcept { return plannedFoot(phase_); }
   [[nodiscard]] const MpcParameters& parameters() const noexcept { return p_; }
@@ -199,13 +218,13 @@ class HerdtMpc {
   [[nodiscard]] Rectangle footRectangle(int phase, const Eigen::Vector2d& ankle) const noexcept;
   [[nodiscard]] int variableOf(int phase) const noexcept;
   [[nodiscard]] Eigen::Vector2d reachCentre(int phase) const noexcept;
-  void layout(double time) noexcept;  // the gait over the horizon, for both solvers
-  void build(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
-             const Eigen::Vector2d& vref) noexcept;
-  void buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
-                   const Eigen::Vector2d& vref) noexcept;
+  [[nodiscard]] double reachShift(int phase) const noexcept;
+  void planYaws(int first, double time) noexcept;  // M7, the feet from step `first` on
+  void layout(double time) noexcept;               // the gait over the horizon, for both solvers
+  void build(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy) noexcept;
+  void buildStages(const Eigen::Vector3d& sx, const Eigen::Vector3d& sy) noexcept;
   void solveStages(double time, const Eigen::Vector3d& sx, const Eigen::Vector3d& sy,
-                   const Eigen::Vector2d& vref, MpcSolveInfo& info) noexcept;
+                   MpcSolveInfo& info) noexcept;
   void mapWarmStart(double time) noexcept;
 
   MpcParameters p_;
@@ -223,8 +242,12 @@ class HerdtMpc {
   int phase_ = 0;
   bool started_ = false;
   std::array<Eigen::Vector2d, 64> feet_{};  // by phase % 64
-  std::array<bool, 64> known_{};            // landed, initial or frozen: not optimised any more
-  std::array<bool, 64> planned_{};          // a solve has placed it
+  std::array<double, 64> yaw_{};            // [rad], by phase % 64 (M7)
+  double heading_ = 0;                      // reference heading at heading_time_ [rad]
+  double heading_time_ = 0;
+  double yaw_rate_ = 0;             // the last request [rad/s]
+  std::array<bool, 64> known_{};    // landed, initial or frozen: not optimised any more
+  std::array<bool, 64> planned_{};  // a solve has placed it
   Eigen::Vector2d initial_left_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d initial_right_ = Eigen::Vector2d::Zero();
 
@@ -235,11 +258,12 @@ class HerdtMpc {
   Eigen::VectorXd lambda_;
   Eigen::Matrix<int, Eigen::Dynamic, 2> var_;
   Eigen::Matrix<double, Eigen::Dynamic, 2> weight_, zc_, zmp_lo_, zmp_hi_;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> rot_;   // (cos, sin) of the ZMP rows' frame
+  Eigen::Matrix<double, Eigen::Dynamic, 2> vref_;  // reference CoM velocity [m/s, world]
   std::array<bool, kMaxFeet> reached_{};  // a sample of the horizon stands on variable foot j
   int equalities_ = 0;                    // kFixed: 2 per pinned variable foot
   double last_time_ = 0;                  // the last solve's instance
   Eigen::Vector3d last_sx_ = Eigen::Vector3d::Zero(), last_sy_ = Eigen::Vector3d::Zero();
-  Eigen::Vector2d last_vref_ = Eigen::Vector2d::Zero();
   Eigen::VectorXd e_, w_;  // scratch (N)
   double solve_time_ = 0;
   Eigen::VectorXd plan_u_x_, plan_u_y_;  // the last good jerks

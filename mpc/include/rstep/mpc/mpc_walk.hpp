@@ -28,7 +28,10 @@ struct MpcWalkOptions {
   sim::LipmPlantParameters plant{};  ///< dt = the loop period; seed overridden by `seed`
   double solve_period = 0.1;         ///< [s], a multiple of plant.dt, <= mpc.sampling_period
   bool warm_start = true;
-  Eigen::Vector2d velocity_world{0.1, 0.0};  ///< requested CoM velocity (vx, vy) [m/s]
+  /// Requested CoM velocity (vx, vy) [m/s] in the heading frame (the world frame rotated by the
+  /// integral of yaw_rate; the world frame when yaw_rate = 0), as `rstep walk --speed`.
+  Eigen::Vector2d velocity{0.1, 0.0};
+  double yaw_rate = 0;  ///< requested yaw rate [rad/s] (HerdtMpc::solve, M7)
   std::vector<sim::Push> pushes;
   std::uint64_t seed = 1;
   double duration = 8.0;  ///< [s], > 0
@@ -53,6 +56,8 @@ struct MpcWalkFrame {
   Eigen::Vector2d zmp_world = Eigen::Vector2d::Zero();           ///< commanded, period start [m]
   Eigen::Vector2d support_world = Eigen::Vector2d::Zero();       ///< support ankle [m]
   Eigen::Vector2d next_foot_world = Eigen::Vector2d::Zero();     ///< planned next landing [m]
+  double support_yaw = 0;                                        ///< support foot [rad, world]
+  double heading = 0;           ///< the MPC's reference heading at its last solve [rad, world]
   bool solved = false;          ///< the MPC was solved in this period
   double solve_time_s = 0;      ///< wall time of the solve (build + QP) [s]; 0 if not solved
   bool stance_changed = false;  ///< the first solve of a new step
@@ -70,6 +75,7 @@ struct MpcFootstep {
   double time = 0;  ///< landing [s]
   int phase = 0;    ///< step index (odd: left foot)
   Eigen::Vector2d ankle_world = Eigen::Vector2d::Zero();
+  double yaw = 0;  ///< [rad, world]
 };
 
 struct MpcWalkSummary {

@@ -18,11 +18,14 @@
 // Per sample i (state x_{i+1}), per axis, with the centre m = l F + (1 - l) P (l = lambda_i,
 // the double support's weight of the new foot) and the ZMP z = c - (h/g) c'' (M2):
 //
-//     cost   alpha/2 (c' - vref)^2 + beta/2 (z - m)^2   (+ gamma/2 u^2 per stage)      (M4)
-//     rows   lo_i <= z - m <= hi_i                                                    (M5)
+//     cost   alpha/2 (c' - vref_i)^2 + beta/2 (z - m)^2   (+ gamma/2 u^2 per stage)    (M4)
+//     rows   lo_i <= R_i' (z - m) <= hi_i                                             (M5)
 //
-// and at a kVariableFoot stage the reachability rows n_e . (N - F) <= r_e (the polygon mirrored
-// in y for a right foot, M6). The x and y axes are coupled only by those rows.
+// with R_i the known rotation of the support foot's frame (M7; the identity when walking
+// straight, then each row has one axis), and at a kVariableFoot stage the reachability rows
+// n_e . (N - F) <= r_e (the polygon mirrored in y for a right foot, moved outward by the
+// stage's shift and rotated by the yaw of the foot before, M6). The x and y axes are coupled
+// only by the rows.
 //
 // Each IPM iteration factorises the stage Hessians (cost + barrier) once by the backward
 // Riccati recursion (P_k = Qbar - Sbar' Rbar^-1 Sbar) and solves twice (predictor, corrector):
@@ -68,14 +71,18 @@ struct StageProblem {
   double sampling_period = 0.1;
   double h_over_g = 0.0;
   double alpha = 1.0, beta = 1e-6, gamma = 1e-5;
-  Eigen::Vector2d velocity_ref = Eigen::Vector2d::Zero();
   State x0 = State::Zero();
   std::vector<StageStep> step;  ///< per stage k = 0..N-1
   /// kKnownFoot: the ankle; kVariableFoot: the initial guess of the new foot.
   std::vector<Eigen::Vector2d> foot;
-  std::vector<double> mirror;           ///< kVariableFoot: +1 for a left foot, -1 for a right one
-  std::vector<double> lambda;           ///< per sample i = 0..N-1: weight of F in the centre
-  std::vector<Eigen::Vector2d> lo, hi;  ///< per sample: bounds of z - m (x, y) [m]
+  std::vector<double> mirror;  ///< kVariableFoot: +1 for a left foot, -1 for a right one
+  /// kVariableFoot: (cos, sin) of the yaw of the foot before, and the polygon's outward shift [m].
+  std::vector<Eigen::Vector2d> reach_rotation;
+  std::vector<double> reach_shift;
+  std::vector<double> lambda;                 ///< per sample i = 0..N-1: weight of F in the centre
+  std::vector<Eigen::Vector2d> velocity_ref;  ///< per sample: reference c' [m/s, world]
+  std::vector<Eigen::Vector2d> rotation;      ///< per sample: (cos, sin) of the rows' frame
+  std::vector<Eigen::Vector2d> lo, hi;        ///< per sample: bounds of R' (z - m) (x, y) [m]
   int edges = 0;
   std::array<Eigen::Vector3d, kMaxEdges> reach{};  ///< (nx, ny, r) of the left foot's polygon
 
