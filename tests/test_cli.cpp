@@ -414,11 +414,25 @@ TEST(CliWalk, TheMpcWalksTheSamePlantFromTheSameRequest) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   }
   EXPECT_TRUE(fs::exists(dir.path() / "mpc" / "log.csv"));
-  const Outcome turning =
-      rstep("walk --controller mpc --speed 0.1,0,0.3 --out " + quote(dir.path() / "t"));
-  EXPECT_EQ(turning.exit_code, 2);
-  EXPECT_NE(turning.err.find("straight"), std::string::npos) << turning.err;
-  EXPECT_FALSE(fs::exists(dir.path() / "t"));
+  // Turning, with the structured solver: the feet follow the yaw request.
+  const Outcome turning = rstep(
+      "walk --controller mpc --solver riccati --speed 0.05,0,0.3 "
+      "--duration 4 --out " +
+          quote(dir.path() / "t"),
+      kNoGnuplot);
+  ASSERT_EQ(turning.exit_code, 0) << turning.err;
+  const std::string turned = readFile(dir.path() / "t" / "summary.json");
+  for (const char* key : {"\"solver\": \"riccati\"", "\"fell\": false", "\"failed_solves\": 0"}) {
+    EXPECT_NE(turned.find(key), std::string::npos) << key << "\n" << turned;
+  }
+  EXPECT_NE(readFile(dir.path() / "t" / "log.csv").find("support_yaw"), std::string::npos);
+  // --solver belongs to the MPC and has two values.
+  for (const char* bad : {"walk --solver riccati", "walk --controller mpc --solver qpoases"}) {
+    const Outcome refused = rstep(std::string(bad) + " --out " + quote(dir.path() / "bad"));
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.err.find("--solver"), std::string::npos) << refused.err;
+    EXPECT_FALSE(fs::exists(dir.path() / "bad")) << bad;
+  }
 }
 #endif
 
