@@ -107,5 +107,42 @@ TEST(PushRecovery, TheRealNaoProfileWalksWithItsParameterSet) {
   }
 }
 
+// On the real_nao profile a push from the front first bends the soft joints: the legs' CoM and
+// its rate (sensors.com_source = kinematics, engine.feedback = velocity) see it, the tilt model
+// of Fig. 1 does not. Two pushes of the envelope's grid (docs/engine.md, "The CoM from the
+// legs"): with the profile's set reactive stepping survives both; without it, and with the
+// same set measuring the CoM by the tilt (the paper's feedback), the robot falls.
+TEST(PushRecovery, OnTheRealNaoTheLegsCoMLetsReactiveSteppingSaveItFromTheFront) {
+  auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) +
+                                             "/data/engine/mujoco_real_nao.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  ASSERT_EQ(loaded->sensors.com_source, ComSource::kKinematics);
+  EngineParameters tilt = *loaded;
+  tilt.sensors.com_source = ComSource::kTilt;
+  tilt.feedback = FeedbackStructure::kPaper;
+  struct Case {
+    double time;     // [s]
+    double impulse;  // [N s], from the front over 0.1 s
+  };
+  for (const Case c : {Case{4.0, 1.0}, Case{4.25, 1.3}}) {
+    auto walk = [&](const EngineParameters& p, bool reactive) {
+      ex::MujocoWalkOptions o;
+      o.profile = mujoco::RobotProfile::kRealNao;
+      o.duration = 7.5;
+      o.pushes = {{c.time, {-c.impulse / 0.1, 0.0, 0.0}, 0.1}};
+      o.reactive = reactive;
+      o.log = false;
+      auto result = ex::runMujocoWalk(naoV5(), p, o);
+      EXPECT_TRUE(result) << result.error().message();
+      return result ? result->summary.walk : ex::WalkSummary{};
+    };
+    const ex::WalkSummary legs = walk(*loaded, true);
+    EXPECT_FALSE(legs.fell) << c.impulse << " N s at " << c.time << " s: fell at "
+                            << legs.fall_time;
+    EXPECT_TRUE(walk(*loaded, false).fell) << c.impulse << " N s at " << c.time << " s";
+    EXPECT_TRUE(walk(tilt, true).fell) << c.impulse << " N s at " << c.time << " s";
+  }
+}
+
 }  // namespace
 }  // namespace rstep::test

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace rstep {
 namespace {
@@ -84,6 +85,75 @@ MatrixXd doubling(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, const
   return hk;
 }
 
+// Stage 0 of solveDare: a stabilising solution exists iff the symplectic pencil has no
+// eigenvalue on the unit circle (an undamped mode that Q does not see, e.g. qe = 0 for the
+// integrator). The extended pencil M - lambda L, z = (x, costate, u), needs no inverse of R or
+// A:  M = [A 0 B; -Q I 0; 0 0 -R],  L = [I 0 0; 0 A^T 0; 0 B^T 0]. Returns the modulus of
+// such an eigenvalue, if there is one.
+std::optional<double> unitCircleEigenvalue(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q,
+                                           const MatrixXd& r) {
+  const Eigen::Index n = a.rows();
+  const Eigen::Index m = b.cols();
+  MatrixXd mm = MatrixXd::Zero(2 * n + m, 2 * n + m);
+  MatrixXd ll = MatrixXd::Zero(2 * n + m, 2 * n + m);
+  mm.block(0, 0, n, n) = a;
+  mm.block(0, 2 * n, n, m) = b;
+  mm.block(n, 0, n, n) = -q;
+  mm.block(n, n, n, n) = MatrixXd::Identity(n, n);
+  mm.block(2 * n, 2 * n, m, m) = -r;
+  ll.block(0, 0, n, n) = MatrixXd::Identity(n, n);
+  ll.block(n, n, n, n) = a.transpose();
+  ll.block(2 * n, n, m, n) = b.transpose();
+  Eigen::GeneralizedEigenSolver<MatrixXd> pencil(mm, ll, false);
+  if (pencil.info() != Eigen::Success) return std::nullopt;
+  for (Eigen::Index i = 0; i < pencil.alphas().size(); ++i) {
+    const double alpha = std::abs(pencil.alphas()(i));
+    const double beta = std::abs(pencil.betas()(i));
+    if (beta > 1e-12 * std::max(alpha, 1.0) && std::abs(alpha / beta - 1.0) < 1e-7) {
+      return alpha / beta;
+    }
+  }
+  return std::nullopt;
+}
+
+// Stage 2: Newton-Hewer iteration on the true R. From a stabilising K every iterate stays
+// stabilising and X decreases monotonically to the solution (Hewer 1971); convergence is
+// quadratic near it. Each step solves a Stein equation exactly. `k` is updated.
+MatrixXd newtonHewer(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, const MatrixXd& r,
+                     const MatrixXd& x_start, MatrixXd& k, int& iterations) {
+  MatrixXd x = x_start;  // only the start of the change measure
+  constexpr int kMaxNewton = 100;
+  for (int it = 0; it < kMaxNewton; ++it) {
+    const MatrixXd acl = a - b * k;
+    const MatrixXd x_next = solveStein(acl, q + k.transpose() * r * k);
+    if (!x_next.allFinite()) break;
+    ++iterations;
+    const double change = (x_next - x).norm();
+    x = x_next;
+    k = evaluate(a, b, q, r, x).k;
+    if (change <= 1e-14 * x.norm()) break;
+  }
+  return x;
+}
+
+// Stage 3: defect correction (the same Newton step on the residual), keeping the best.
+MatrixXd defectCorrection(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q,
+                          const MatrixXd& r, MatrixXd x) {
+  Evaluation ev = evaluate(a, b, q, r, x);
+  double best = ev.residual.norm();
+  MatrixXd best_x = x;
+  for (int it = 0; it < 3 && best > 0; ++it) {
+    const MatrixXd d = solveStein(a - b * ev.k, ev.residual);
+    if (!d.allFinite()) break;
+    x = best_x + d;
+    ev = evaluate(a, b, q, r, x);
+    if (!(ev.residual.norm() < best)) break;
+    best = ev.residual.norm();
+    best_x = x;
+  }
+  return best_x;
+}
+
 }  // namespace
 
 Expected<DareSolution> solveDare(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q,
@@ -93,36 +163,11 @@ Expected<DareSolution> solveDare(const MatrixXd& a, const MatrixXd& b, const Mat
   };
   DareSolution sol;
 
-  // Stage 0: a stabilising solution exists iff the symplectic pencil has no eigenvalue on the
-  // unit circle (an undamped mode that Q does not see, e.g. qe = 0 for the integrator). The
-  // extended pencil M - lambda L, z = (x, costate, u), needs no inverse of R or A:
-  //   M = [A 0 B; -Q I 0; 0 0 -R],  L = [I 0 0; 0 A^T 0; 0 B^T 0].
-  {
-    const Eigen::Index n = a.rows();
-    const Eigen::Index m = b.cols();
-    MatrixXd mm = MatrixXd::Zero(2 * n + m, 2 * n + m);
-    MatrixXd ll = MatrixXd::Zero(2 * n + m, 2 * n + m);
-    mm.block(0, 0, n, n) = a;
-    mm.block(0, 2 * n, n, m) = b;
-    mm.block(n, 0, n, n) = -q;
-    mm.block(n, n, n, n) = MatrixXd::Identity(n, n);
-    mm.block(2 * n, 2 * n, m, m) = -r;
-    ll.block(0, 0, n, n) = MatrixXd::Identity(n, n);
-    ll.block(n, n, n, n) = a.transpose();
-    ll.block(2 * n, n, m, n) = b.transpose();
-    Eigen::GeneralizedEigenSolver<MatrixXd> pencil(mm, ll, false);
-    if (pencil.info() == Eigen::Success) {
-      for (Eigen::Index i = 0; i < pencil.alphas().size(); ++i) {
-        const double alpha = std::abs(pencil.alphas()(i));
-        const double beta = std::abs(pencil.betas()(i));
-        if (beta > 1e-12 * std::max(alpha, 1.0) && std::abs(alpha / beta - 1.0) < 1e-7) {
-          return fail("a closed-loop eigenvalue of modulus " + formatValue(alpha / beta),
-                      "the DARE must have a stabilising solution: a mode on or numerically at the "
-                      "unit circle is not penalised by Q against R (check the ratio of the "
-                      "weights)");
-        }
-      }
-    }
+  // Stage 0: no eigenvalue of the pencil on the unit circle.
+  if (const auto modulus = unitCircleEigenvalue(a, b, q, r)) {
+    return fail("a closed-loop eigenvalue of modulus " + formatValue(*modulus),
+                "the DARE must have a stabilising solution: a mode on or numerically at the "
+                "unit circle is not penalised by Q against R (check the ratio of the weights)");
   }
 
   // Stage 1: a stabilising gain from doubling on balanced, detectable weights: Q + |Q| I
@@ -146,36 +191,10 @@ Expected<DareSolution> solveDare(const MatrixXd& a, const MatrixXd& b, const Mat
                 "by B?)");
   }
 
-  // Stage 2: Newton-Hewer iteration on the true R. From a stabilising K every iterate stays
-  // stabilising and X decreases monotonically to the solution (Hewer 1971); convergence is
-  // quadratic near it. Each step solves a Stein equation exactly.
-  MatrixXd x = x_start;  // only the start of the change measure
-  constexpr int kMaxNewton = 100;
-  for (int it = 0; it < kMaxNewton; ++it) {
-    const MatrixXd acl = a - b * k;
-    const MatrixXd x_next = solveStein(acl, q + k.transpose() * r * k);
-    if (!x_next.allFinite()) break;
-    ++sol.newton_iterations;
-    const double change = (x_next - x).norm();
-    x = x_next;
-    k = evaluate(a, b, q, r, x).k;
-    if (change <= 1e-14 * x.norm()) break;
-  }
-
-  // Stage 3: defect correction (the same Newton step on the residual), keeping the best.
-  Evaluation ev = evaluate(a, b, q, r, x);
-  double best = ev.residual.norm();
-  MatrixXd best_x = x;
-  for (int it = 0; it < 3 && best > 0; ++it) {
-    const MatrixXd d = solveStein(a - b * ev.k, ev.residual);
-    if (!d.allFinite()) break;
-    x = best_x + d;
-    ev = evaluate(a, b, q, r, x);
-    if (!(ev.residual.norm() < best)) break;
-    best = ev.residual.norm();
-    best_x = x;
-  }
-  ev = evaluate(a, b, q, r, best_x);
+  // Stages 2 and 3: Newton-Hewer on the true weights, then defect correction.
+  const MatrixXd x = newtonHewer(a, b, q, r, x_start, k, sol.newton_iterations);
+  const MatrixXd best_x = defectCorrection(a, b, q, r, x);
+  const Evaluation ev = evaluate(a, b, q, r, best_x);
 
   sol.x = best_x;
   sol.k = ev.k;
