@@ -69,7 +69,7 @@ void reportGains(ex::MarkdownReport& md, const PreviewGains& g) {
                  ", Qe = " + number(p.qe) + ", Qx = " + number(p.qx) + ", R = " + number(p.r) +
                  ", Ql = I, RO = I. Every gain in full precision: [gains.json](gains.json) (the "
                  "output of `rstep gains`).")
-      .table({"quantity", "rstep", "reference (algorithm.md section 7)"},
+      .table({"quantity", "rstep", "reference (the paper's published example)"},
              {{"Gi", number(g.gi, 14), "-94.215686369793"},
               {"Gx", triple(g.gx), "(-3563.7824510997, -580.4767387348, 306.1393378686)"},
               {"Gd_1", number(g.gd(0), 12), "94.2156863698"},
@@ -271,7 +271,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
                  "Controller with Observer for Biped Robots\" (IROS 2016).")
       .paragraph(
           "What was run: the gains of the Nao2012 parameter set, then the "
-          "LIPM example of the paper's section VI-A (algorithm.md section 7): "
+          "LIPM example of the paper's section VI-A (the authors' published script): "
           "three runs of 400 frames at 100 Hz on the lateral axis, undisturbed, "
           "disturbed by CoM measurement errors of -5 mm (frame 170), +3 mm "
           "(200) and -3 mm (205) without step modification (Fig. 2), and the "

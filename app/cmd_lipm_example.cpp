@@ -1,5 +1,5 @@
-// rstep lipm-example: the paper's LIPM example (section VI-A, Figs. 2 and 6; algorithm.md
-// section 7): undisturbed, disturbed and reactive runs, written as CSV, plots and a summary.
+// rstep lipm-example: the paper's LIPM example (section VI-A, Figs. 2 and 6): undisturbed,
+// disturbed and reactive runs, written as CSV, plots and a summary.
 #include <cstdio>
 #include <memory>
 

@@ -1,7 +1,7 @@
 // AxisController: eq. (5) and the observer eq. (8) on one axis. Properties: zero steady-state
 // error, observer convergence on a separate "true" plant, Theorem 1 at T+2, open loop on a
 // missing measurement, no change while the preview is incomplete; and the documented frame
-// order against a straight transcription of algorithm.md section 7.
+// order against a straight transcription of the published example's script (section VI-A).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -155,14 +155,14 @@ TEST(AxisController, ObserverConvergesFromWrongInitialStateFastObserver) {
   EXPECT_NEAR(std::pow(n[60] / n[20], 1.0 / 40.0), rho, 1e-3);
 }
 
-// Theorem 1 (algorithm.md section 4). An impulse-like measurement error at frame T: the CoM
+// Theorem 1 (eq. 26). An impulse-like measurement error at frame T: the CoM
 // reads 4 mm off, so e = L (0.004, 0). Right after the frame-T step the reference is shifted by
 // m = Ge(t0) e from frame T + t0 on (buffered samples now, later ones as they are pushed). Then
 // the observed ZMP at T+2 equals the undisturbed run's.
 //
 // Frame convention: "the ZMP at T+2" is xh[T+2](2), which is AxisFrame::observed of frame T+2
-// (recorded at its start, the output row of section 7) and, identically, AxisFrame::next of frame
-// T+1. xh[T+1] = (undisturbed) + e cannot be changed by any reference shift (u[T] is already
+// (recorded at its start, the published script's output row) and, identically, AxisFrame::next of
+// frame T+1. xh[T+1] = (undisturbed) + e cannot be changed by any reference shift (u[T] is already
 // applied); xh[T+2] is the first state that u[T+1], which sees the shifted preview, reaches.
 struct TheoremRun {
   std::vector<AxisFrame> frames;
@@ -243,7 +243,7 @@ TEST(AxisController, Theorem1NeedsTheShiftRightAfterFrameT) {
   EXPECT_GT(std::abs(frames[kT + 2].observed(2) - clean.frames[kT + 2].observed(2)), 0.1);
 }
 
-// After the modification the ZMP keeps following the modified reference (section 4): from T+3
+// After the modification the ZMP keeps following the modified reference (Theorem 1): from T+3
 // on within 2e-4 m of it for t0 = 2, 10, 30, where the unmodified run is off by more than 6 mm
 // (and by 0.115 m at T+2). (At T+2 itself the ZMP is the undisturbed one, which for t0 = 2 is
 // one frame behind a reference that has already moved by m.)
@@ -343,8 +343,8 @@ TEST(AxisController, IncompletePreviewLeavesStateUnchanged) {
   EXPECT_EQ(c.frame(), 8);
 }
 
-// The documented frame order against a line-by-line transcription of algorithm.md section 7
-// (steps 1-6), with measurement errors, on 400 frames.
+// The documented frame order against a line-by-line transcription of the published example's
+// frame loop (record, measure, e, u, update, integrate), with measurement errors, on 400 frames.
 TEST(AxisController, MatchesSection7LoopTranscription) {
   const PreviewGains& g = test::nao2012Gains();
   const test::Lipm m = test::lipm(9.8, 0.26, 0.01);

@@ -68,7 +68,7 @@ TEST(CliGains, PrintsEveryGainAsJsonInFullPrecision) {
   const std::vector<std::string> first_six(j.keys.begin(), j.keys.begin() + 6);
   EXPECT_EQ(first_six, (std::vector<std::string>{"Gi", "Gx", "Gd", "L", "Ge", "residual"}));
 
-  // algorithm.md section 7.
+  // The reference gains of the paper's published example (section VI-A).
   EXPECT_NEAR(j["Gi"].number, -94.215686369793, 1e-9 * 94.215686369793);
   ASSERT_EQ(j["Gx"].items.size(), 3u);
   EXPECT_NEAR(j["Gx"].items[0].number, -3563.7824510997, 1e-9 * 3563.7824510997);

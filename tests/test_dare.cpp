@@ -57,8 +57,8 @@ MatrixXd riccatiIteration(const MatrixXd& a, const MatrixXd& b, const MatrixXd& 
   return x.cast<double>();
 }
 
-// The controller DARE of the Nao2012 set stays accurate for R over 14 decades, the form of
-// algorithm.md section 2 and the property the tiny R = 1e-10 of the Nao sets relies on.
+// The controller DARE of the Nao2012 set (the augmented system of the preview control (5))
+// stays accurate for R over 14 decades, the property the tiny R = 1e-10 of the Nao sets relies on.
 TEST(Dare, NaoAugmentedResidualTinyForRFrom1em12To1e2) {
   for (int exponent = -12; exponent <= 2; ++exponent) {
     PreviewParameters p = test::nao2012();
@@ -77,7 +77,7 @@ TEST(Dare, NaoAugmentedResidualTinyForRFrom1em12To1e2) {
   }
 }
 
-// The authors' robot weights (section 8) as well, over the same decades.
+// The authors' robot weights as well, over the same decades.
 TEST(Dare, RobotWeightsResidualTinyForRFrom1em12To1e2) {
   for (int exponent = -12; exponent <= 2; exponent += 2) {
     PreviewParameters p = test::nao2012();

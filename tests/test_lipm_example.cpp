@@ -1,4 +1,4 @@
-// The paper's LIPM example (section VI-A, Figs. 2 and 6; algorithm.md section 7): the built-in
+// The paper's LIPM example (section VI-A, Figs. 2 and 6): the built-in
 // reference, the published one with its figures, the input checks and the outputs' layout.
 #include <gtest/gtest.h>
 
@@ -111,12 +111,12 @@ TEST(LipmExampleBuiltin, ModificationActsFromTheStepFrameOn) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Published reference (algorithm.md section 7)
+// Published reference, against the published figures
 
 TEST(LipmExamplePublished, ReproducesThePublishedFigures) {
   const auto r = runPublished();
   if (!r) GTEST_SKIP() << kPublishedFile << " not found";
-  // The figures as printed in algorithm.md section 7 [m].
+  // The figures as the authors' reference computation printed them [m].
   const std::pair<const char*, double> expected[] = {
       {"disturbed_max_zmp_error", 0.143423},      {"reactive_max_zmp_error", 0.000265133},
       {"undisturbed_max_zmp_error", 0.000193576}, {"modification_at_195", -0.01701172},

@@ -1,5 +1,6 @@
 // computePreviewGains: properties (closed loop, scaling invariance, recursions, eq. 26), golden
-// values (algorithm.md sections 7 and 8), and refusal of every invalid parameter.
+// values (the paper's published example, the authors' robot set), and refusal of every invalid
+// parameter.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -21,7 +22,7 @@ using test::relTol;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Reference gains of the Nao2012 set, algorithm.md section 7.
+// Reference gains of the Nao2012 set of the paper's published example (section VI-A).
 TEST(Gains, Nao2012MatchesReferenceValues) {
   const PreviewGains& g = test::nao2012Gains();
   constexpr double kRel = 1e-9;
@@ -126,8 +127,8 @@ TEST(Gains, VelocityObserverGainSolvesItsRiccatiEquationAndFollowsRv) {
   EXPECT_EQ(refused.error().parameter, "preview.rv");
 }
 
-// Gi = K It, Gx = K Ft and Gd_j = -(R + Bt^T P Bt)^-1 Bt^T (Ac^T)^(j-1) P It (section 2 with the
-// recursion unrolled), recomputed from P with explicit matrix powers.
+// Gi = K It, Gx = K Ft and Gd_j = -(R + Bt^T P Bt)^-1 Bt^T (Ac^T)^(j-1) P It (the preview gains of
+// (5) with the recursion unrolled), recomputed from P with explicit matrix powers.
 TEST(Gains, ControllerGainsFollowFromRiccatiSolution) {
   const PreviewGains& g = test::nao2012Gains();
   const test::Augmented s = test::augmented(g.parameters);
@@ -158,11 +159,11 @@ TEST(Gains, GeMatchesEquation26ForEveryT0) {
     const Eigen::RowVector3d ge = numerator / (cb * tail);
     EXPECT_LT(test::relDiff(g.ge(t0), ge), 1e-12) << "t0 = " << t0;
   }
-  // Ge grows with t0 (section 4): a step far ahead needs a larger shift.
+  // Ge grows with t0 (eq. 26): a step far ahead needs a larger shift.
   for (int t0 = 3; t0 <= n + 1; ++t0) EXPECT_GT(g.ge(t0).norm(), g.ge(t0 - 1).norm());
 }
 
-// Only the ratios of Qe, Qx and R matter (section 2).
+// Only the ratios of Qe, Qx and R matter.
 TEST(Gains, UnchangedWhenWeightsScaledTogether) {
   const PreviewGains& ref = test::nao2012Gains();
   for (double scale : {1e-3, 1e3, 1e6}) {
@@ -184,7 +185,7 @@ TEST(Gains, UnchangedWhenWeightsScaledTogether) {
   }
 }
 
-// The authors' robot set, algorithm.md section 8: to the digits given there.
+// The authors' robot set (their released engine): to the digits published with it.
 TEST(Gains, AuthorsRobotSetMatchesPublishedDigits) {
   PreviewParameters p = test::nao2012();
   p.preview = 50;

@@ -1,5 +1,6 @@
 // Shared helpers of the core tests: parameter sets built in code, the LIPM and the augmented
-// preview system rebuilt from algorithm.md (independently of core/src), relative tolerances.
+// preview system rebuilt from eq. (4) and the Katayama form (independently of core/src),
+// relative tolerances.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -27,7 +28,7 @@ double relDiff(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
   return scale > 0 ? (a - b).norm() / scale : (a - b).norm();
 }
 
-/// The "Nao2012" set of the paper's published example (algorithm.md section 7).
+/// The "Nao2012" set of the paper's published example (section VI-A).
 inline PreviewParameters nao2012() {
   PreviewParameters p;
   p.g = 9.8;
@@ -73,7 +74,7 @@ inline Lipm lipm(double g, double zc, double dt) {
   return m;
 }
 
-/// The augmented system of section 2 (At, Bt, Qt, R) for given weights.
+/// The augmented system of the preview control (5) (At, Bt, Qt, R) for given weights.
 struct Augmented {
   Eigen::MatrixXd at, bt, qt, r, ft;
 };

@@ -1,6 +1,6 @@
 // Wilson score intervals and Fisher's exact test (trial_statistics.hpp) against values computed
 // independently: by hand from the hypergeometric formula, and the paper's figures
-// (../shared/docs/simulation.md: 11/30 against 0/30, p about 3e-4; Wilson [21.9 %, 54.5 %] and
+// (docs/experiments.md, "Statistics": 11/30 against 0/30, p about 3e-4; Wilson [21.9 %, 54.5 %] and
 // [0 %, 11.4 %]).
 #include <gtest/gtest.h>
 

@@ -550,7 +550,7 @@ std::string setupText(const TrialExperimentOptions& o) {
   return buffer;
 }
 
-// What the paper reports for the experiment (../shared/docs/simulation.md), per configuration.
+// What the paper reports for the experiment (section VI), per configuration.
 std::string paperOutcome(TrialExperiment e, BeamLayout layout, const std::string& name) {
   switch (e) {
     case TrialExperiment::kPush:

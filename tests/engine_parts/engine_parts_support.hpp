@@ -1,11 +1,11 @@
-// Shared fixtures of the engine-part tests: the Nao's feet (nao.md) built in code.
+// Shared fixtures of the engine-part tests: the Nao V5's feet (docs/robot.md) built in code.
 #pragma once
 
 #include "rstep/core/robot/robot_description.hpp"
 
 namespace rstep::test {
 
-/// The left foot of nao.md: outline and FSR positions in the sole frame.
+/// The Nao V5's left foot: outline and FSR positions in the sole frame.
 inline FootDescription naoFeet() {
   FootDescription feet;
   feet.outline = {0.104, 0.054, 0.044, 0.044};

@@ -125,7 +125,7 @@ TEST(LipmPlant, AnImpulseChangesTheVelocityByJOverM) {
   EXPECT_NEAR(
       (pushed.com() - calm.com() - dv * std::sinh(pushed.omega() * after) / pushed.omega()).norm(),
       0.0, 1e-14);
-  EXPECT_NEAR(dv.x(), 0.377, 0.001);  // nao.md: 2 N s on the Nao
+  EXPECT_NEAR(dv.x(), 0.377, 0.001);  // 2 N s on the Nao's 5.3054 kg
   // A velocity change at a frame boundary acts at once and exactly.
   const std::vector<Push> at_start{{PushKind::kVelocityChange, 0.0, {0.2, 0.1}, 0.0}};
   LipmPlant kicked = makePlant(p, at_start);

@@ -1,5 +1,5 @@
 // Nao kinematics: forward kinematics and the CoM against an independent chain built here from
-// nao.md's statements, mirror symmetry, inverse kinematics round trips over the walking
+// the Nao's public figures, mirror symmetry, inverse kinematics round trips over the walking
 // workspace, the shared HipYawPitch of the two-leg solution, clamping and reporting.
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ constexpr Side kSides[] = {Side::kLeft, Side::kRight};
 
 // --- An independent reference chain --------------------------------------------------------
 //
-// Built from the description's left figures and nao.md's statements for the right side
+// Built from the description's left figures and the Nao's convention for the right side
 // (right HipYawPitch axis (0, 0.7071, 0.7071); every other right joint keeps its axis), with
 // Eigen transforms composed one by one, without the library's mirroring code.
 
@@ -174,7 +174,7 @@ void expectReportedErrors(Side side, const Isometry3d& target, const LegIkResult
 // --- Forward kinematics ---------------------------------------------------------------------
 
 TEST(NaoForwardKinematics, ZeroPose) {
-  // nao.md chain: the sole is 0.085 + 0.100 + 0.1029 + 0.04519 m below the torso origin.
+  // The Nao's leg chain: the sole is 0.085 + 0.100 + 0.1029 + 0.04519 m below the torso origin.
   const NaoKinematics& k = naoV5Kinematics();
   for (const Side side : kSides) {
     const double y = side == Side::kLeft ? 0.05 : -0.05;
@@ -248,7 +248,7 @@ TEST(NaoCentreOfMass, SymmetricPoseHasNoLateralOffset) {
   q[index(Joint::kLShoulderRoll)] = 0.2;
   q[index(Joint::kRShoulderRoll)] = -0.2;
   EXPECT_NEAR(k.comInTorso(q).y(), 0, 1e-16);
-  // Bent knees and hanging arms lower the CoM over the sole (nao.md: 0.2975 m with straight
+  // Bent knees and hanging arms lower the CoM over the sole (about 0.2975 m with straight
   // legs; the paper walks at 0.26 m).
   const double height =
       k.comInTorso(q).z() - k.soleInTorso(Side::kLeft, legAngles(q, Side::kLeft)).translation().z();

@@ -1,4 +1,4 @@
-// The robot description: data/robots/nao_v5.yaml against nao.md's figures, the mass model's
+// The robot description: data/robots/nao_v5.yaml against the Nao's public figures, the mass model's
 // totals, the loader's errors for bad files, validate() and the mirroring rule.
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@ namespace {
 
 using test::naoV5;
 
-// --- The Nao V5 file against nao.md --------------------------------------------------------
+// --- The Nao V5 file against its public figures --------------------------------------------
 
 TEST(NaoV5Description, LoadsAndValidates) {
   const auto loaded = config::loadRobotDescription(test::naoV5Path());
@@ -25,7 +25,7 @@ TEST(NaoV5Description, LoadsAndValidates) {
 
 TEST(NaoV5Description, ChainMatchesNaoMd) {
   const RobotDescription& d = naoV5();
-  // nao.md, kinematic chain of a leg.
+  // Kinematic chain of a leg.
   EXPECT_EQ(d.legs.hip_offset, Eigen::Vector3d(0, 0.050, -0.085));
   EXPECT_EQ(d.legs.thigh_length, 0.100);
   EXPECT_EQ(d.legs.tibia_length, 0.1029);
@@ -35,7 +35,7 @@ TEST(NaoV5Description, ChainMatchesNaoMd) {
   EXPECT_EQ(d.arms.upper_arm_length, 0.105);
   EXPECT_EQ(d.arms.elbow_offset_y, 0.015);
   EXPECT_EQ(d.arms.lower_arm_length, 0.05595);
-  // nao.md, joints table.
+  // Joints.
   const JointDescription& hyp = d.legs.joints[index(LegJoint::kHipYawPitch)];
   EXPECT_NEAR((hyp.axis - Eigen::Vector3d(0, 0.7071, -0.7071)).norm(), 0, 1e-4);
   EXPECT_EQ(hyp.min, -1.14529);
@@ -48,7 +48,7 @@ TEST(NaoV5Description, ChainMatchesNaoMd) {
   EXPECT_EQ(knee.max_torque, 3.023);
   EXPECT_EQ(knee.max_speed, 6.40);
   EXPECT_EQ(d.legs.joints[index(LegJoint::kAnkleRoll)].min, -0.397761);
-  // nao.md, feet and sensors.
+  // Feet and sensors.
   EXPECT_EQ(d.feet.outline.front, 0.104);
   EXPECT_EQ(d.feet.outline.back, 0.054);
   EXPECT_EQ(d.feet.fsr[index(Fsr::kRearRight)], Eigen::Vector2d(-0.02965, -0.0191));
@@ -60,13 +60,13 @@ TEST(NaoV5Description, ChainMatchesNaoMd) {
 }
 
 TEST(NaoV5Description, TotalMassIsNaoMdsWithinTheTablesRounding) {
-  // nao.md: total 5.3054 kg; the table's links sum to 5.30535 kg (5 decimals each, 25 links).
+  // The Nao's total mass, 5.3054 kg; its 25 links (5 decimals each) sum to 5.30535 kg.
   EXPECT_NEAR(totalMass(naoV5()), 5.3054, 1e-4);
   EXPECT_NEAR(totalMass(naoV5()), 5.30535, 1e-9);
 }
 
 TEST(NaoV5Description, CentreOfMassStraightLegsArmsForward) {
-  // nao.md: straight legs, arms forward (every angle 0): the CoM about 0.2975 m above the
+  // Straight legs, arms forward (every angle 0): the Nao's CoM is about 0.2975 m above the
   // sole and 0.021 m ahead of the torso origin. The model gives 0.29754 m and 0.02118 m.
   const NaoKinematics& k = test::naoV5Kinematics();
   const JointAngles zero{};
@@ -278,12 +278,12 @@ TEST(NaoKinematicsCreate, RefusesAnotherLegLayout) {
 
 TEST(Mirroring, RightJointsFollowNaoMd) {
   const NaoKinematics& k = test::naoV5Kinematics();
-  // nao.md: right HipYawPitch axis (0, 0.7071, 0.7071), same range (one motor).
+  // The Nao's right HipYawPitch axis (0, 0.7071, 0.7071), same range (one motor).
   const JointDescription& hyp = k.legJoint(Side::kRight, LegJoint::kHipYawPitch);
   EXPECT_NEAR((hyp.axis - Eigen::Vector3d(0, 0.7071, 0.7071)).norm(), 0, 1e-4);
   EXPECT_EQ(hyp.min, -1.14529);
   EXPECT_EQ(hyp.max, 0.740718);
-  // nao.md: right roll limits mirrored, same axis.
+  // The Nao's right roll limits are mirrored, same axis.
   const JointDescription& roll = k.legJoint(Side::kRight, LegJoint::kHipRoll);
   EXPECT_EQ(roll.axis, Eigen::Vector3d::UnitX());
   EXPECT_EQ(roll.min, -0.79046);

@@ -147,7 +147,7 @@ Expected<NaoKinematics> NaoKinematics::create(const RobotDescription& descriptio
       l.chain.links[i] = link_of(leg.links[i]);
     }
     // Hip frame of the inverse kinematics: Q = Rx(beta) with Q e_z = sign * a, the sign chosen
-    // so that |beta| <= 90 degrees (left: beta = +45, right: -45 degrees for nao.md's axes).
+    // so that |beta| <= 90 degrees (left: beta = +45, right: -45 degrees for the Nao's axes).
     const Vector3d& a = l.chain.joints[index(LegJoint::kHipYawPitch)].axis;
     l.hip_yaw_sign = a.z() < 0 ? -1.0 : 1.0;
     l.hip_frame = rotX(std::atan2(-l.hip_yaw_sign * a.y(), l.hip_yaw_sign * a.z()));

@@ -52,7 +52,7 @@ class Writer {
 
   std::string write() {
     out_ << "<mujoco model=\"rstep_nao\">\n";
-    // autolimits: 2.2.2 refuses a joint range without it (simulation.md rule 1).
+    // autolimits: MuJoCo 2.2.2 refuses a joint range without it.
     out_ << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
     // Euler treats joint damping implicitly, which is what the servo damping needs; the
     // velocity servos' gain needs the implicit integrator (it treats actuator damping so).
@@ -61,7 +61,7 @@ class Writer {
          << "\" gravity=\"0 0 -9.80665\" integrator=\"" << (velocity ? "implicit" : "Euler")
          << "\" cone=\"pyramidal\""
             " solver=\"Newton\" iterations=\"50\" tolerance=\"1e-10\"/>\n";
-    // 2.2.2 has fixed-size buffers (simulation.md rule 2).
+    // 2.2.2 has fixed-size contact buffers: their sizes must be set explicitly.
     out_ << "  <size njmax=\"1000\" nconmax=\"200\"/>\n";
     out_ << "  <visual><global offwidth=\"1920\" offheight=\"1080\"/></visual>\n";
     out_ << "  <default>\n"

@@ -1,5 +1,5 @@
-// The paper's LIPM example (section VI-A, Figs. 2 and 6), as docs/algorithm.md section 7
-// restates the published script: one axis (lateral), three runs.
+// The paper's LIPM example (section VI-A, Figs. 2 and 6) as the authors' published script
+// computes it (docs/commands.md, "rstep lipm-example"): one axis (lateral), three runs.
 #pragma once
 
 #include <cstdint>
@@ -57,8 +57,8 @@ std::vector<double> builtinWalkInPlaceReference(int samples = 700, double dt = 0
 /// Reads one value a line (metres); refuses empty, non-numeric or non-finite lines.
 Expected<std::vector<double>> readZmpReference(const std::string& path);
 
-/// Runs the three runs of algorithm.md section 7. Refuses a reference too short for the
-/// frames, unordered step frames, or bad parameters.
+/// Runs the example's three runs (undisturbed, disturbed, reactive). Refuses a reference too short
+/// for the frames, unordered step frames, or bad parameters.
 Expected<LipmExampleResult> runLipmExample(const LipmExampleInput& input);
 
 }  // namespace rstep::experiments

@@ -16,7 +16,7 @@
 
 namespace rstep::experiments {
 
-/// Frames [first, last] over which a figure takes max |p - p_ref| (algorithm.md section 7).
+/// Frames [first, last] over which a figure takes max |p - p_ref|, as in the published example.
 struct FrameWindow {
   int first = 0;
   int last = 0;
@@ -34,13 +34,13 @@ struct LipmFigure {
   double value = 0;         ///< [m]
 };
 
-/// The figures of algorithm.md section 7, in this order: max |p - p_ref| of the disturbed run
-/// (no modification) and of the reactive run (against its modified reference) over
+/// The figures of the published example (section VI-A), in this order: max |p - p_ref| of the
+/// disturbed run (no modification) and of the reactive run (against its modified reference) over
 /// kTrackingWindow, of the undisturbed run over kUndisturbedWindow, then the total
 /// modification of the reference at each step frame s ("modification_at_<s>").
 std::vector<LipmFigure> lipmExampleFigures(const LipmExampleResult& result);
 
-/// A figure as the paper's reference computation printed it (algorithm.md section 7).
+/// A figure as the authors' published reference computation printed it (section VI-A).
 struct PublishedFigure {
   std::string_view key;      ///< as in lipmExampleFigures
   std::string_view printed;  ///< the digits printed, e.g. "0.143423" [m]

@@ -42,7 +42,7 @@ using TrialConfiguration = EngineConfiguration;
 /// reactive, no_reactive, no_observer (reactive stepping on, observer off).
 std::vector<TrialConfiguration> trialConfigurations(TrialExperiment experiment);
 
-/// docs/experiments.md has the table (defaults from the paper, ../shared/docs/simulation.md).
+/// docs/experiments.md has the table (defaults from the paper's section VI).
 struct TrialExperimentOptions {
   TrialExperiment experiment = TrialExperiment::kPush;
   /// Per configuration, [1, 10000]; unset: the experiment's default (push 10, pendulum 30,

@@ -1,6 +1,6 @@
 // Statistics of repeated trials with a yes/no outcome (a fall): the Wilson score interval of a
 // rate and Fisher's exact test of two rates, as the paper reports its pendulum trials (11/30
-// against 0/30, p about 3e-4; ../shared/docs/simulation.md).
+// against 0/30, p about 3e-4; docs/experiments.md, "Statistics").
 #pragma once
 
 #include <array>

@@ -74,7 +74,7 @@ struct LipmPlantParameters {
   double g = 9.8;                                           ///< [m/s^2], > 0
   double zc = 0.26;                                         ///< CoM height [m], > 0
   double dt = 0.01;                                         ///< control period [s], > 0
-  double mass = 5.3054;                                     ///< M [kg], > 0 (nao.md total)
+  double mass = 5.3054;                                     ///< M [kg], > 0 (the Nao's total mass)
   Eigen::Vector2d com_noise_std = Eigen::Vector2d::Zero();  ///< [m], >= 0
   Eigen::Vector2d zmp_noise_std = Eigen::Vector2d::Zero();  ///< [m], >= 0
   /// Noise of the gyroscope's (roll, pitch) rates that LipmRobot reports [rad/s], >= 0.

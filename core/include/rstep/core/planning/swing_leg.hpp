@@ -1,7 +1,7 @@
 // The swing foot's trajectory over one step (paper section V-B), and its replanning when the
 // landing point is modified during the swing (Algorithm 1 moves the step in flight).
 //
-// Shape (the authors' robot code, algorithm.md section 8): a clamped cubic B-spline through 7
+// Shape (the authors' robot code, docs/sensors.md): a clamped cubic B-spline through 7
 // control points in the plane (forward fraction, height fraction). The five given pairs
 //
 //   forward fractions (0, .25, .5, .75, 1),  height fractions (.25, .5, 1, .5, .35)

@@ -2,9 +2,9 @@
 // speed request) and the ZMP generator (the reference ZMP on those footsteps). docs/walking.md
 // lists every one with its unit, default, allowed range and meaning.
 //
-// Defaults: the authors' robot code (../shared/docs/algorithm.md section 8) where the paper is
-// silent, the Nao's foot (nao.md), and rstep's own choices where neither says anything (marked
-// "rstep" in docs/walking.md). One deliberate deviation: the double-support ratio (see below).
+// Defaults: the authors' robot code where the paper is silent, the Nao's foot (docs/robot.md),
+// and rstep's own choices where neither says anything (marked "rstep" in docs/walking.md). One
+// deliberate deviation: the double-support ratio (see below).
 #pragma once
 
 #include <algorithm>
@@ -47,7 +47,7 @@ struct WalkingParameters {
   /// turning inward (toes together) is not planned.
   double reach_yaw_max = 0.5;
   double step_height = 0.02;  ///< swing foot height [m] (used by the swing leg controller)
-  /// Sole outline (left foot; the right one is its mirror image). Defaults: nao.md. Copy it
+  /// Sole outline (left foot; the right one is its mirror image). Defaults: the Nao V5's. Copy it
   /// from the robot description with `parameters.foot = description.feet.outline`.
   FootOutline foot{0.104, 0.054, 0.044, 0.044};
 
@@ -65,7 +65,7 @@ struct WalkingParameters {
   double zmp_margin = 0.005;  ///< the ZMP keeps this distance from the sole's edges [m]
   double zmp_x_offset = 0.0;  ///< centre of the ZMP's travel in single support, foot x [m]
   /// Longest travel of the ZMP in x during one single support [m]: vx_ss = min(vx,
-  /// zmp_x_travel_max / t_ss) (algorithm.md section 8); also bounded by the sole's length.
+  /// zmp_x_travel_max / t_ss), as the authors' robot code does; also bounded by the sole's length.
   double zmp_x_travel_max = 0.16;
   /// Inward offset of the ZMP from the ankle at the start and end of single support [m]
   /// (the cubic Bezier's end points in y).

@@ -10,7 +10,7 @@
 //                     Trans(0, 0, -l2) Ry(q4) Rx(q5) Trans(0, 0, -h)
 //
 // q0..q5 = HipYawPitch, HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll; a = the
-// HipYawPitch axis (nao.md: (0, 1, -1)/sqrt 2 left, (0, 1, 1)/sqrt 2 right); l1, l2 = thigh and
+// HipYawPitch axis (on the Nao (0, 1, -1)/sqrt 2 left, (0, 1, 1)/sqrt 2 right); l1, l2 = thigh and
 // tibia length; h = foot height.
 //
 // Inverse kinematics, closed form (docs/robot.md derives it):
@@ -178,7 +178,7 @@ class NaoKinematics {
                                                     const Eigen::Isometry3d& sole_in_torso,
                                                     double hip_yaw_pitch) const noexcept;
   /// Both legs, the support leg first (6 DoF), the other with the support leg's HipYawPitch
-  /// (the authors' robot code, algorithm.md section 8). In double support the caller picks
+  /// (as the authors' robot code does; docs/robot.md). In double support the caller picks
   /// the leg whose orientation must be exact (e.g. the one that carries the weight).
   [[nodiscard]] LegsIkResult solveLegs(Side support, const Eigen::Isometry3d& left_sole_in_torso,
                                        const Eigen::Isometry3d& right_sole_in_torso) const noexcept;

@@ -5,11 +5,11 @@
 // robot's figures: it only defines the layout, the mirroring rule and the check.
 //
 // Frames (all right-handed, x forward, y left, z up in the zero pose):
-// - torso frame: the torso link's origin (nao.md "torso origin"); everything below is in it
+// - torso frame: the torso link's origin; everything below is in it
 //   unless a name says otherwise.
 // - link frames: each joint's frame sits at the joint's point; in the zero pose (all angles 0)
-//   every link frame is the torso frame translated (nao.md: "all joint frames are pure
-//   translations in the zero pose"). A link's CoM is given in its own link frame.
+//   every link frame is the torso frame translated (the Nao's joint frames are pure
+//   translations there). A link's CoM is given in its own link frame.
 // - sole frame: below the AnkleRoll point by foot_height, oriented like the foot link.
 //
 // Left and right: every figure is given for the left side. The right side is the mirror image
@@ -182,15 +182,15 @@ inline Eigen::Vector2d mirrored(const Eigen::Vector2d& left) { return {left.x(),
 
 /// Whether the right joint measures its angle with the opposite sign of its mirror image.
 /// Joints whose axis lies (mostly) in the x-z plane (roll about x, yaw about z) do: the Nao keeps
-/// the same axis on both sides, so the right angle and range change sign (nao.md: "right roll
-/// limits are mirrored"). Pitch joints and HipYawPitch (axis with |y| >= 1/2) keep the angle.
+/// the same axis on both sides, so the right angle and range change sign (the Nao's right roll
+/// limits are mirrored). Pitch joints and HipYawPitch (axis with |y| >= 1/2) keep the angle.
 inline bool negatedOnRight(const JointDescription& left) { return std::abs(left.axis.y()) < 0.5; }
 
 /// The right joint of a left joint description. The geometry is the mirror image; the angle
 /// convention follows negatedOnRight():
 /// - negated: axis (ax, -ay, az) (= the left axis for a pure roll or yaw), range [-max, -min];
 /// - kept:    axis (-ax, ay, -az) (the mirrored pseudo-vector; HipYawPitch (0, a, -a) becomes
-///            (0, a, a) as nao.md gives it), range unchanged.
+///            (0, a, a), the Nao's right axis), range unchanged.
 inline JointDescription mirrored(const JointDescription& left) {
   JointDescription right = left;
   if (negatedOnRight(left)) {
