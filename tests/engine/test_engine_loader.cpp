@@ -192,7 +192,8 @@ TEST(EngineLoader, DefaultFileIsWhatRstepConfigDefaultsWrites) {
 }
 
 TEST(EngineLoader, EveryShippedFileGivesTheSameParametersWrittenAndReadBack) {
-  for (const char* name : {"default", "mujoco", "mujoco_real_nao", "lipm_noise"}) {
+  for (const char* name :
+       {"default", "mujoco", "mujoco_real_nao", "mujoco_real_nao_legs", "lipm_noise"}) {
     auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR "/data/engine/") +
                                                name + ".yaml");
     ASSERT_TRUE(loaded) << loaded.error().message();

@@ -110,11 +110,12 @@ TEST(PushRecovery, TheRealNaoProfileWalksWithItsParameterSet) {
 // On the real_nao profile a push from the front first bends the soft joints: the legs' CoM and
 // its rate (sensors.com_source = kinematics, engine.feedback = velocity) see it, the tilt model
 // of Fig. 1 does not. Two pushes of the envelope's grid (docs/engine.md, "The CoM from the
-// legs"): with the profile's set reactive stepping survives both; without it, and with the
-// same set measuring the CoM by the tilt (the paper's feedback), the robot falls.
+// legs"): with mujoco_real_nao_legs.yaml reactive stepping survives both; without it, and with
+// the same set measuring the CoM by the tilt (the paper's feedback: the profile's default set),
+// the robot falls.
 TEST(PushRecovery, OnTheRealNaoTheLegsCoMLetsReactiveSteppingSaveItFromTheFront) {
   auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) +
-                                             "/data/engine/mujoco_real_nao.yaml");
+                                             "/data/engine/mujoco_real_nao_legs.yaml");
   ASSERT_TRUE(loaded) << loaded.error().message();
   ASSERT_EQ(loaded->sensors.com_source, ComSource::kKinematics);
   EngineParameters tilt = *loaded;

@@ -18,6 +18,14 @@ void escape(T* p) {
 }
 
 TEST(AllocationCounter, SeesOperatorNew) {
+  // The same calls once before counting: a first call may bind its symbol lazily, and the
+  // dynamic loader's own allocations would be counted (seen once in a parallel ctest run).
+  {
+    auto w = std::make_unique<int>(0);
+    escape(w.get());
+    std::vector<double> wv(10);
+    escape(wv.data());
+  }
   const long before = allocationCount();
   auto p = std::make_unique<int>(3);
   escape(p.get());
