@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <thread>
+#include <utility>
 
 #include "commands.hpp"
 #include "rstep/config/robot_loader.hpp"
@@ -125,6 +126,50 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
 }
 
 #ifdef RSTEP_HAVE_MUJOCO
+// Pushes from the front on the real_nao profile: the CoM measured from the legs with its rate
+// (mujoco_real_nao_legs.yaml) against the profile's set (the tilt model of Fig. 1), with and
+// without reactive stepping (docs/engine.md, "The CoM from the legs").
+int reportLegsComDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot) {
+  struct Set {
+    const char* config;
+    bool reactive;
+  };
+  const Set sets[] = {{"data/engine/mujoco_real_nao_legs.yaml", true},
+                      {"data/engine/mujoco_real_nao_legs.yaml", false},
+                      {"data/engine/mujoco_real_nao.yaml", true},
+                      {"data/engine/mujoco_real_nao.yaml", false}};
+  const std::pair<double, double> pushes[] = {{4.0, 1.0}, {4.25, 1.3}};  // [s], [N s]
+  std::vector<std::vector<std::string>> rows;
+  for (const Set& set : sets) {
+    auto parameters = loadEngineParametersOr("", shippedFile(set.config));
+    if (!parameters) return fail(app, parameters.error(), kExitUsage);
+    std::vector<std::string> row{std::string("`") + set.config + "`",
+                                 set.reactive ? "reactive" : "no_reactive"};
+    for (const auto& [time, impulse] : pushes) {
+      ex::MujocoWalkOptions walk;
+      walk.profile = mujoco::RobotProfile::kRealNao;
+      walk.duration = 7.5;
+      walk.pushes = {{time, {-impulse / 0.1, 0.0, 0.0}, 0.1}};
+      walk.reactive = set.reactive;
+      walk.log = false;
+      auto walked = ex::runMujocoWalk(robot, *parameters, walk);
+      if (!walked) return fail(app, walked.error(), kExitFailure);
+      const ex::WalkSummary& w = walked->summary.walk;
+      row.push_back(w.fell ? "fell at " + number(w.fall_time, 3) + " s" : "no fall");
+    }
+    rows.push_back(std::move(row));
+  }
+  md.heading(3, "real_nao: pushes from the front, the CoM from the legs")
+      .paragraph(
+          "`rstep walk --plant mujoco --profile real_nao --config C --duration 7.5 --push "
+          "T:FX,0 [--no-reactive]`, 0.1 s pulses from the front. On this profile's soft servos "
+          "a push first bends the joints: the CoM measured from the legs' joint angles with "
+          "its rate as a third observer output sees it, the tilt model of the paper's Fig. 1 "
+          "does not (docs/engine.md, \"The CoM from the legs\").")
+      .table({"engine parameters", "configuration", "1.0 N s at 4.0 s", "1.3 N s at 4.25 s"}, rows);
+  return kExitOk;
+}
+
 // The MuJoCo Nao's robot profiles: their servos as the model has them, and a 10 s walk of each
 // with its parameter set.
 int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot) {
@@ -171,7 +216,7 @@ int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotD
       .table({"profile", "kp [N m/rad]", "torque limit [N m]", "command / sensor delay [frames]",
               "FSRs", "engine parameters", "10 s at 0.1 m/s", "steps", "average vx [m/s]"},
              rows);
-  return kExitOk;
+  return reportLegsComDemo(app, md, robot);
 }
 
 struct PushDemo {
@@ -465,7 +510,9 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 #endif
 
 #ifdef RSTEP_HAVE_MUJOCO
-  stage(count - 3, count, "robot profiles of the MuJoCo Nao: a 10 s walk on each");
+  stage(count - 3, count,
+        "robot profiles of the MuJoCo Nao: a 10 s walk on each, pushes from the front on "
+        "real_nao");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);

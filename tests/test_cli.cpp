@@ -322,6 +322,18 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(std::regex_search(report, std::regex(R"(\| stiff \|[^\n]*\| no fall \|)"))) << report;
   EXPECT_TRUE(std::regex_search(report, std::regex(R"(\| real_nao \|[^\n]*\| no fall \|)")))
       << report;
+  // Pushes from the front on real_nao: the legs' set with reactive stepping survives both, the
+  // tilt model's set falls from both.
+  EXPECT_TRUE(std::regex_search(
+      report,
+      std::regex(
+          R"(\| `data/engine/mujoco_real_nao_legs.yaml` \| reactive \| no fall \| no fall \|)")))
+      << report;
+  EXPECT_TRUE(std::regex_search(
+      report,
+      std::regex(
+          R"(\| `data/engine/mujoco_real_nao.yaml` \| reactive \| fell at [0-9.]+ s \| fell at [0-9.]+ s \|)")))
+      << report;
 #endif
   // rstep finds ../shared beside its source tree, as the test does.
   if (fs::exists(kPublishedFile)) {
