@@ -150,6 +150,16 @@ void BM_EngineFrameVelocityFeedback(benchmark::State& state) {
 }
 BENCHMARK(BM_EngineFrameVelocityFeedback);
 
+// The same with the CoM from the legs as its velocity source (mujoco_real_nao_legs.yaml's
+// structure: the whole-body CoM and a sole pose from the measured angles every frame).
+void BM_EngineFrameLegsCom(benchmark::State& state) {
+  rstep::EngineParameters parameters = engineParameters();
+  parameters.feedback = rstep::FeedbackStructure::kVelocity;
+  parameters.sensors.com_source = rstep::ComSource::kKinematics;
+  timeFrames(state, parameters);
+}
+BENCHMARK(BM_EngineFrameLegsCom);
+
 // The same replay with the simulated Nao's parameter set (data/engine/mujoco.yaml: the sole's
 // tilt from the leg's forward kinematics each frame, residual filters, Algorithm 1's dead band).
 void BM_EngineFrameMujocoParameters(benchmark::State& state) {

@@ -81,6 +81,16 @@ TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheVelocityFeedback) {
   expectNoAllocation(parameters);
 }
 
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheCoMFromTheLegs) {
+  // data/engine/mujoco_real_nao_legs.yaml's structure: the legs' CoM and its rate as the
+  // velocity output.
+  EngineParameters parameters;
+  parameters.sensors.com_source = ComSource::kKinematics;
+  parameters.feedback = FeedbackStructure::kVelocity;
+  parameters.sensors.velocity_filter_time = 0.03;
+  expectNoAllocation(parameters);
+}
+
 TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheSimulatedNaosParameters) {
   // data/engine/mujoco.yaml: the sole's tilt, residual filters, Algorithm 1's dead band.
   auto loaded = config::loadEngineParameters(RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml");
