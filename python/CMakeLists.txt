@@ -19,6 +19,10 @@ if(TARGET rstep_mujoco_experiments)
   target_link_libraries(rstep_python PRIVATE rstep::mujoco_experiments)
   target_compile_definitions(rstep_python PRIVATE RSTEP_HAVE_MUJOCO=1)
 endif()
+if(TARGET rstep_mpc_walk)
+  target_link_libraries(rstep_python PRIVATE rstep::mpc_walk)
+  target_compile_definitions(rstep_python PRIVATE RSTEP_HAVE_MPC=1)
+endif()
 configure_file(rstep/__init__.py ${RSTEP_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
 
 # Debian's layout (python3 -c 'import sys; print(sys.path)': /usr/lib/python3/dist-packages),

@@ -1,7 +1,7 @@
 // The experiments through Python: walk() (`rstep walk`), experiment() (`rstep experiment push|
-// pendulum|beam`) and envelope() (`rstep experiment envelope`), with the command's defaults,
-// their results as dicts (the JSON the command writes, read back, and the per-frame log as
-// NumPy columns). The GIL is released while they run.
+// pendulum|beam`), envelope() (`rstep experiment envelope`) and timing() (`rstep experiment
+// timing`), with the command's defaults, their results as dicts (the JSON the command writes,
+// read back, and the per-frame log as NumPy columns). The GIL is released while they run.
 #include <pybind11/numpy.h>
 
 #include <string>
@@ -12,6 +12,9 @@
 #include "rstep/experiments/envelope.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/experiments/walk.hpp"
+#ifdef RSTEP_HAVE_MPC
+#include "rstep/mpc/timing_experiment.hpp"
+#endif
 #ifdef RSTEP_HAVE_MUJOCO
 #include "rstep/experiments/mujoco_envelope.hpp"
 #include "rstep/experiments/mujoco_experiment.hpp"
@@ -322,6 +325,37 @@ py::dict experiment(const std::string& name, std::optional<int> trials, std::uin
 }
 #endif
 
+#ifdef RSTEP_HAVE_MPC
+py::dict timing(double duration, bool cold, bool resolve, std::uint64_t seed,
+                const py::object& robot, const py::object& parameters) {
+  mpc::TimingOptions options;
+  options.duration = duration;
+  options.cold = cold;
+  options.resolve = resolve;
+  options.seed = seed;
+  options.robot = robotFrom(robot);
+  options.engine = engineParametersFrom(parameters, defaultParameterFile(false));
+  const mpc::TimingResult r = released([&] { return mpc::runTimingExperiment(options); });
+  py::dict out = fromJson(mpc::timingJson(r));
+  py::dict series;
+  for (const mpc::TimingSeries& t : r.series) {
+    py::dict d;
+    d["description"] = t.description;
+    d["time_s"] = py::array_t<double>(static_cast<py::ssize_t>(t.time_s.size()), t.time_s.data());
+    d["compute_us"] =
+        py::array_t<double>(static_cast<py::ssize_t>(t.compute_us.size()), t.compute_us.data());
+    d["fell"] = t.fell;
+    d["failed_solves"] = t.failed_solves;
+    d["variables"] = t.variables;
+    d["constraints"] = t.constraints;
+    series[py::str(t.name)] = d;
+  }
+  out["series"] = series;
+  out["machine"] = r.machine;
+  return out;
+}
+#endif
+
 }  // namespace
 
 void bindExperiments(py::module_& m) {
@@ -356,6 +390,14 @@ void bindExperiments(py::module_& m) {
         py::arg("robot") = py::none(), py::arg("parameters") = py::none(),
         "`rstep experiment push|pendulum|beam` on the MuJoCo Nao. Returns results.json as a "
         "dict, with 'trials'.");
+#endif
+#ifdef RSTEP_HAVE_MPC
+  m.def("timing", &timing, py::arg("duration") = 4.0, py::arg("cold") = true,
+        py::arg("resolve") = true, py::arg("seed") = 1, py::arg("robot") = py::none(),
+        py::arg("parameters") = py::none(),
+        "`rstep experiment timing`: the per-frame computation time of the preview engine and the "
+        "MPC baseline on the LIPM plant. Returns timing.json as a dict, with 'series' (each "
+        "configuration's frame times as NumPy arrays) and 'machine'.");
 #endif
 }
 

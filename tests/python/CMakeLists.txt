@@ -15,6 +15,7 @@ set(rstep_python_tests
   PythonWalk test_walk.py scenario,cli
   PythonEnvelope test_envelope.py scenario
   PythonMujoco test_mujoco.py mujoco
+  PythonTiming test_timing.py mpc
   PythonExamples test_examples.py scenario
   PythonReadme test_readme.py scenario,unit)
 while(rstep_python_tests)
