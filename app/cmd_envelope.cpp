@@ -142,10 +142,7 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
                   kExitUsage);
     }
     ex::MujocoWalkOptions walk;
-    if (f.delay != 0) {
-      parameters.sensors.delay_frames = f.delay;
-      walk.delay_frames = f.delay;
-    }
+    if (f.delay != 0) ex::setSensorDelay(f.delay, walk, parameters);
     auto profile = profileFlag(f.profile);
     if (!profile) return fail(app, profile.error(), kExitUsage);
     walk.profile = *profile;

@@ -276,11 +276,7 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
   auto profile = profileFlag(flags.profile);
   if (!profile) return fail(app, profile.error(), kExitUsage);
   options.profile = *profile;
-  if (delay_given) {
-    // The simulated sensors' delay, and the one the engine compensates.
-    parameters.sensors.delay_frames = walk.delay_frames;
-    options.delay_frames = walk.delay_frames;
-  }
+  if (delay_given) ex::setSensorDelay(walk.delay_frames, options, parameters);
   if (!flags.pendulum.empty()) {
     // T[:MOMENTUM]: release time [s], bob momentum at the hit [N s].
     const std::size_t colon = flags.pendulum.find(':');

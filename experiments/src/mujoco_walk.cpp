@@ -29,19 +29,12 @@ std::optional<Error> checkRange(const std::string& name, double value, double lo
   return std::nullopt;
 }
 
-const char* fallReasonName(mujoco::FallReason reason) {
-  switch (reason) {
-    case mujoco::FallReason::kTilt:
-      return "tilt";
-    case mujoco::FallReason::kBodyContact:
-      return "body_contact";
-    case mujoco::FallReason::kNone:
-      break;
-  }
-  return "";
-}
-
 }  // namespace
+
+void setSensorDelay(int frames, MujocoWalkOptions& options, EngineParameters& parameters) {
+  options.delay_frames = frames;
+  parameters.sensors.delay_frames = frames;
+}
 
 std::optional<Error> validate(const MujocoWalkOptions& o) {
   for (int i = 0; i < 3; ++i) {
@@ -227,7 +220,7 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
     if (row.fell && !s.fell) {
       s.fell = true;
       s.fall_time = sim.fallTime().value_or(t + dt);
-      s.fall_reason = fallReasonName(sim.fallReason());
+      s.fall_reason = mujoco::name(sim.fallReason());
       ms.fall_body = sim.fallBody();
       fall_end = t + options.after_fall;
     }

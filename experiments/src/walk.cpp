@@ -70,19 +70,11 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
   auto engine = WalkingEngine::create(description, parameters);
   if (!engine) return engine.error();
 
-  sim::LipmPlantParameters plant;
-  plant.g = parameters.preview.g;
-  plant.zc = parameters.preview.zc;
-  plant.dt = parameters.preview.dt;
-  plant.mass = totalMass(description);
+  sim::LipmPlantParameters plant = sim::plantFor(parameters, description);
   plant.seed = options.seed;
   plant.com_noise_std = options.com_noise_std;
   plant.zmp_noise_std = options.zmp_noise_std;
   plant.gyro_noise_std = options.gyro_noise_std;
-  plant.delay_frames = options.delay_frames;
-  // The ZMP saturates at the support polygon (LipmRobot): a fall is the capture point leaving
-  // it for capture_time (docs/plant.md).
-  plant.fall_criterion = sim::FallCriterion::kCapturePoint;
   auto robot =
       sim::LipmRobot::create(plant, description.feet, options.pushes, parameters.sensors.pivot);
   if (!robot) return robot.error();
@@ -120,9 +112,7 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
     if (row.fell && !s.fell) {
       s.fell = true;
       s.fall_time = robot->plant().fallTime();
-      s.fall_reason = robot->plant().fallReason() == sim::FallReason::kZmpOutside
-                          ? "zmp_outside"
-                          : "capture_point_outside";
+      s.fall_reason = sim::name(robot->plant().fallReason());
       fall_end = t + options.after_fall;
     }
     if (fall_end >= 0 && t >= fall_end) break;

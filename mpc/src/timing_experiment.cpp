@@ -60,14 +60,8 @@ Expected<TimingSeries> previewEngineSeries(const TimingOptions& o) {
   parameters.sensors.delay_frames = 0;
   auto engine = WalkingEngine::create(*o.robot, parameters);
   if (!engine) return engine.error();
-  sim::LipmPlantParameters plant;
-  plant.g = parameters.preview.g;
-  plant.zc = parameters.preview.zc;
-  plant.dt = parameters.preview.dt;
-  plant.mass = totalMass(*o.robot);
+  sim::LipmPlantParameters plant = sim::plantFor(parameters, *o.robot);
   plant.seed = o.seed;
-  plant.delay_frames = parameters.sensors.delay_frames;  // the delay the engine compensates
-  plant.fall_criterion = sim::FallCriterion::kCapturePoint;
   auto robot = sim::LipmRobot::create(plant, o.robot->feet, o.pushes, parameters.sensors.pivot);
   if (!robot) return robot.error();
   robot->reset(*engine);

@@ -137,11 +137,7 @@ py::dict walk(const std::string& plant, const Eigen::Vector3d& speed, double dur
   m.seed = seed;
   m.noise.gyro = gyro_noise;
   m.profile = valueOr(mujoco::parseRobotProfile(profile));
-  if (delay) {
-    // The simulated sensors' delay, and the one the engine compensates.
-    p.sensors.delay_frames = *delay;
-    m.delay_frames = delay;
-  }
+  if (delay) ex::setSensorDelay(*delay, m, p);
   m.log = log;
   const ex::MujocoWalkResult r = released([&] { return ex::runMujocoWalk(description, p, m); });
   out["summary"] = fromJson(ex::mujocoWalkSummaryJson(r));
@@ -202,10 +198,7 @@ py::dict envelope(const std::string& plant_name, const Eigen::Vector3d& speed,
 #ifdef RSTEP_HAVE_MUJOCO
     refuseLipmNoise(com_noise, zmp_noise);
     ex::MujocoWalkOptions walk;
-    if (delay != 0) {
-      p.sensors.delay_frames = delay;
-      walk.delay_frames = delay;
-    }
+    if (delay != 0) ex::setSensorDelay(delay, walk, p);
     walk.profile = valueOr(mujoco::parseRobotProfile(profile));
     walk.speed = speed;
     walk.noise.gyro = gyro_noise;

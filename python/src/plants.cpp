@@ -32,17 +32,12 @@ sim::LipmRobot makeLipmRobot(const Engine& engine, const std::vector<std::vector
                              std::optional<int> delay_frames, const std::string& fall_criterion,
                              bool saturate_zmp) {
   const EngineParameters& parameters = engine.engine.parameters();
-  sim::LipmPlantParameters plant;
-  plant.g = parameters.preview.g;
-  plant.zc = parameters.preview.zc;
-  plant.dt = parameters.preview.dt;
-  plant.mass = totalMass(engine.description);
+  sim::LipmPlantParameters plant = sim::plantFor(parameters, engine.description);
   plant.seed = seed;
   plant.com_noise_std = com_noise;
   plant.zmp_noise_std = zmp_noise;
   plant.gyro_noise_std = gyro_noise;
-  // By default the delay the engine compensates (sensors.delay_frames).
-  plant.delay_frames = delay_frames.value_or(parameters.sensors.delay_frames);
+  if (delay_frames) plant.delay_frames = *delay_frames;
   plant.fall_criterion = fallCriterion(fall_criterion);
   std::vector<sim::Push> list;
   for (std::size_t i = 0; i < pushes.size(); ++i) {
@@ -50,17 +45,6 @@ sim::LipmRobot makeLipmRobot(const Engine& engine, const std::vector<std::vector
   }
   return valueOr(sim::LipmRobot::create(plant, engine.description.feet, list,
                                         parameters.sensors.pivot, saturate_zmp));
-}
-
-const char* lipmFallReason(sim::FallReason reason) {
-  switch (reason) {
-    case sim::FallReason::kZmpOutside:
-      return "zmp_outside";
-    case sim::FallReason::kCapturePointOutside:
-      return "capture_point_outside";
-    default:
-      return "";
-  }
 }
 
 #ifdef RSTEP_HAVE_MUJOCO
@@ -76,17 +60,6 @@ mujoco::NaoSimulation makeNaoSimulation(const py::object& robot, const std::stri
     options.pushes.push_back({p.time, Eigen::Vector3d(p.value.x(), p.value.y(), 0.0), p.duration});
   }
   return valueOr(mujoco::NaoSimulation::create(robotFrom(robot), options));
-}
-
-const char* mujocoFallReason(mujoco::FallReason reason) {
-  switch (reason) {
-    case mujoco::FallReason::kTilt:
-      return "tilt";
-    case mujoco::FallReason::kBodyContact:
-      return "body_contact";
-    default:
-      return "";
-  }
 }
 #endif
 
@@ -146,7 +119,7 @@ void bindPlants(py::module_& m) {
                              [](const sim::LipmRobot& r) { return r.plant().fallTime(); })
       .def_property_readonly(
           "fall_reason",
-          [](const sim::LipmRobot& r) { return lipmFallReason(r.plant().fallReason()); })
+          [](const sim::LipmRobot& r) { return std::string(sim::name(r.plant().fallReason())); })
       .def_property_readonly("support_polygon", [](const sim::LipmRobot& r) {
         const auto polygon = r.supportPolygon();
         Eigen::MatrixX2d vertices(static_cast<Eigen::Index>(polygon.size()), 2);
@@ -188,7 +161,8 @@ void bindPlants(py::module_& m) {
       .def_property_readonly("fallen", &NaoSimulation::fallen)
       .def_property_readonly("fall_time", &NaoSimulation::fallTime)
       .def_property_readonly(
-          "fall_reason", [](const NaoSimulation& s) { return mujocoFallReason(s.fallReason()); })
+          "fall_reason",
+          [](const NaoSimulation& s) { return std::string(mujoco::name(s.fallReason())); })
       .def_property_readonly("fall_body", &NaoSimulation::fallBody);
 #else
   m.attr("HAVE_MUJOCO") = false;

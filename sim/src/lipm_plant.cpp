@@ -37,6 +37,18 @@ std::optional<Error> validate(const LipmPlantParameters& p) {
   return std::nullopt;
 }
 
+std::string_view name(FallReason reason) {
+  switch (reason) {
+    case FallReason::kZmpOutside:
+      return "zmp_outside";
+    case FallReason::kCapturePointOutside:
+      return "capture_point_outside";
+    case FallReason::kNone:
+      break;
+  }
+  return "";
+}
+
 std::optional<Error> validate(const Push& push, int index) {
   std::string name = "plant.pushes[";
   name += std::to_string(index);

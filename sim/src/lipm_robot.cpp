@@ -10,6 +10,18 @@
 #include "rstep/core/planning/swing_leg.hpp"
 
 namespace rstep::sim {
+
+LipmPlantParameters plantFor(const EngineParameters& parameters,
+                             const RobotDescription& description) {
+  LipmPlantParameters plant;
+  plant.g = parameters.preview.g;
+  plant.zc = parameters.preview.zc;
+  plant.dt = parameters.preview.dt;
+  plant.mass = totalMass(description);
+  plant.delay_frames = parameters.sensors.delay_frames;
+  plant.fall_criterion = FallCriterion::kCapturePoint;
+  return plant;
+}
 namespace {
 
 /// The angle a with rho cos(a - beta) = value nearest to 0 (value clamped to [-rho, rho]).

@@ -730,6 +730,20 @@ Eigen::Vector2d tiltUsed(TiltSource source, const JointAngles& angles, const Eig
   return engine->signals().body_angle;
 }
 
+TEST(LipmRobot, ThePlantForAnEngineHasItsModelTheRobotsMassAndTheCompensatedDelay) {
+  EngineParameters parameters;
+  parameters.preview.zc = 0.25;
+  parameters.sensors.delay_frames = 4;
+  const sim::LipmPlantParameters plant = sim::plantFor(parameters, test::naoV5());
+  EXPECT_EQ(plant.g, parameters.preview.g);
+  EXPECT_EQ(plant.zc, 0.25);
+  EXPECT_EQ(plant.dt, parameters.preview.dt);
+  EXPECT_EQ(plant.mass, totalMass(test::naoV5()));
+  EXPECT_EQ(plant.delay_frames, 4);
+  EXPECT_EQ(plant.fall_criterion, sim::FallCriterion::kCapturePoint);
+  EXPECT_TRUE(plant.com_noise_std.isZero());
+}
+
 TEST(WalkingEngine, TheLegsMeasureTheTargetCoMWhenTheJointsFollowTheCommand) {
   // sensors.com_source = kinematics with the engine's own command as the measured angles and an
   // upright torso: the legs' CoM is the target CoM of the frame the command was for (within

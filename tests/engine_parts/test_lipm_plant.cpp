@@ -337,5 +337,11 @@ TEST(LipmPlant, ParametersAndPushesAreValidatedByName) {
   check({}, many, "plant.pushes");
 }
 
+TEST(LipmPlant, FallReasonsHaveTheNamesOfTheWalkSummary) {
+  EXPECT_EQ(name(FallReason::kZmpOutside), "zmp_outside");
+  EXPECT_EQ(name(FallReason::kCapturePointOutside), "capture_point_outside");
+  EXPECT_EQ(name(FallReason::kNone), "");
+}
+
 }  // namespace
 }  // namespace rstep::sim

@@ -152,6 +152,18 @@ std::optional<Error> validate(const SimulationOptions& o) {
   return std::nullopt;
 }
 
+std::string_view name(FallReason reason) {
+  switch (reason) {
+    case FallReason::kTilt:
+      return "tilt";
+    case FallReason::kBodyContact:
+      return "body_contact";
+    case FallReason::kNone:
+      break;
+  }
+  return "";
+}
+
 std::string_view name(RobotProfile profile) {
   switch (profile) {
     case RobotProfile::kStiff:

@@ -71,6 +71,10 @@ struct MujocoWalkOptions {
 /// The simulation's own options are checked by runMujocoWalk (mujoco::validate).
 std::optional<Error> validate(const MujocoWalkOptions& options);
 
+/// A sensor delay given for a walk (`--delay`): the simulated sensors' and the one the engine
+/// compensates (sensors.delay_frames), both `frames`.
+void setSensorDelay(int frames, MujocoWalkOptions& options, EngineParameters& parameters);
+
 /// The engine parameters of the run: reactive and observer switched off when the options say.
 EngineParameters walkParameters(const EngineParameters& parameters,
                                 const MujocoWalkOptions& options);

@@ -35,6 +35,7 @@
 #include <optional>
 #include <random>
 #include <span>
+#include <string_view>
 
 #include "rstep/core/common/expected.hpp"
 #include "rstep/core/common/polygon.hpp"
@@ -101,6 +102,8 @@ struct PlantMeasurement {
 };
 
 enum class FallReason : std::uint8_t { kNone, kZmpOutside, kCapturePointOutside };
+/// "zmp_outside", "capture_point_outside" ("" for kNone), as summary.json spells them.
+std::string_view name(FallReason reason);
 
 // Support polygons: convexHull, distanceOutside, projectIntoPolygon
 // (rstep/core/common/polygon.hpp).

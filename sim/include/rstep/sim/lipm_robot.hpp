@@ -39,6 +39,13 @@
 
 namespace rstep::sim {
 
+/// The plant an engine with `parameters` walks on: their g, zc and dt, the description's mass,
+/// the sensor delay the engine compensates (sensors.delay_frames) and the capture-point fall
+/// test (LipmRobot saturates the ZMP at the support polygon, docs/plant.md). Seed and noise are
+/// the caller's (none by default).
+LipmPlantParameters plantFor(const EngineParameters& parameters,
+                             const RobotDescription& description);
+
 class LipmRobot {
  public:
   /// `feet`: the robot's soles and FSRs (the same description the engine uses).

@@ -112,6 +112,8 @@ Expected<RobotProfile> parseRobotProfile(std::string_view text);
 SimulationOptions profileOptions(RobotProfile profile);
 
 enum class FallReason : std::uint8_t { kNone, kTilt, kBodyContact };
+/// "tilt", "body_contact" ("" for kNone), as summary.json spells them.
+std::string_view name(FallReason reason);
 
 class NaoSimulation {
  public:
