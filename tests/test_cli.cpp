@@ -467,8 +467,9 @@ TEST(CliWalkMujoco, WritesLogSummaryAndPlots) {
   }
   const std::string log = readFile(out / "log.csv");
   EXPECT_EQ(log.rfind("time,frame,", 0), 0u);
-  for (const char* column : {"com_true_z", "torso_tilt", "sole_force_l", "q_true_LKneePitch",
-                             "q_LKneePitch", "com_meas_x", "com_obs_x"}) {
+  for (const char* column :
+       {"com_true_z", "torso_tilt", "sole_force_l", "q_true_LKneePitch", "q_LKneePitch",
+        "com_meas_x", "com_obs_x", "sole_true_l_x", "sole_true_r_pitch"}) {
     EXPECT_NE(log.find(column), std::string::npos) << column;
   }
   // One row a frame of the run (which ends a second after a fall).

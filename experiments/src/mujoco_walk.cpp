@@ -199,6 +199,12 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
     row.zmp_true = cop ? Eigen::Vector2d(cop->head<2>()) : Eigen::Vector2d(kNaN, kNaN);
     frame.torso_tilt = sim.torsoTilt();
     frame.sole_force = sim.soleForce();
+    for (Side side : {Side::kLeft, Side::kRight}) {
+      const Eigen::Isometry3d sole = sim.soleWorld(side);
+      const Eigen::Vector3d z = sole.linear().col(2);
+      frame.sole_true[index(side)] = {sole.translation().x(), sole.translation().y(),
+                                      std::atan2(z.x(), z.z())};
+    }
     if (options.log) frame.joints_true = sim.jointAngles();
 
     const JointCommand& command = engine->step(request, sim.sensors());
@@ -316,6 +322,12 @@ std::vector<Column> mujocoWalkLogColumns(const MujocoWalkResult& result) {
       {"cop_valid", [&f](std::size_t i) { return f[i].cop_valid ? 1.0 : 0.0; }},
       {"sole_force_l", [&f](std::size_t i) { return f[i].sole_force[index(Side::kLeft)]; }},
       {"sole_force_r", [&f](std::size_t i) { return f[i].sole_force[index(Side::kRight)]; }},
+      {"sole_true_l_x", [&f](std::size_t i) { return f[i].sole_true[0].x(); }},
+      {"sole_true_l_y", [&f](std::size_t i) { return f[i].sole_true[0].y(); }},
+      {"sole_true_l_pitch", [&f](std::size_t i) { return f[i].sole_true[0].z(); }},
+      {"sole_true_r_x", [&f](std::size_t i) { return f[i].sole_true[1].x(); }},
+      {"sole_true_r_y", [&f](std::size_t i) { return f[i].sole_true[1].y(); }},
+      {"sole_true_r_pitch", [&f](std::size_t i) { return f[i].sole_true[1].z(); }},
       {"impulse_x", [&f](std::size_t i) { return f[i].impulse_world.x(); }},
       {"impulse_y", [&f](std::size_t i) { return f[i].impulse_world.y(); }}};
   for (std::size_t j = 0; j < kJointCount; ++j) {

@@ -87,6 +87,16 @@ TEST(MujocoWalk, TheLogFollowsTheLoopFrameByFrame) {
   EXPECT_NEAR(f.sole_force[0] + f.sole_force[1], totalMass(naoV5()) * 9.80665, 3.0);
   EXPECT_NEAR(r.rows[30].zmp_true.y(), 0.0, 0.02);
   EXPECT_NEAR(r.frames[30].torso_tilt, 0.0, 0.05);
+  // The soles' truth: standing flat where they were commanded (the world and plan frames
+  // coincide at the start), the left one on the left.
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const Eigen::Vector3d& sole = f.sole_true[index(side)];
+    const FootPose& commanded = r.rows[30].signals.foot[index(side)];
+    EXPECT_NEAR(sole.x(), commanded.position_world.x(), 0.005);
+    EXPECT_NEAR(sole.y(), commanded.position_world.y(), 0.005);
+    EXPECT_NEAR(sole.z(), 0.0, 0.02);  // pitch [rad]
+  }
+  EXPECT_GT(f.sole_true[index(Side::kLeft)].y(), 0.03);
   // The log's joint columns: the command, and the simulation's angles near it.
   EXPECT_NEAR(r.frames.back().joints_true[static_cast<std::size_t>(Joint::kLKneePitch)],
               r.rows.back().joints[static_cast<std::size_t>(Joint::kLKneePitch)], 0.05);

@@ -90,6 +90,8 @@ struct MujocoFrame {
   double torso_tilt = 0;                        ///< torso z axis from the vertical [rad]
   bool cop_valid = false;                       ///< a sole carries load (otherwise the CoP is NaN)
   std::array<double, kSideCount> sole_force{};  ///< normal force per sole [N]
+  /// Each sole's true position [m] and pitch (its z axis tipped towards +x) [rad], world.
+  std::array<Eigen::Vector3d, kSideCount> sole_true{};
   Eigen::Vector3d impulse_world = Eigen::Vector3d::Zero();  ///< push impulse applied so far
   JointAngles joints_true{};  ///< the simulation's exact joint angles [rad]
 };
@@ -135,8 +137,8 @@ std::string mujocoWalkSummaryJson(const MujocoWalkResult& result);
 std::vector<Column> mujocoWalkLogColumns(const MujocoWalkResult& result);
 
 /// log.csv (the LIPM walk's columns, then com_true_z, com_vel_true_z, torso_tilt, cop_valid,
-/// sole_force_l/_r, impulse_x/y, q_true_<Joint> (the simulation's angles), fell, q_<Joint> (the
-/// command)), summary.json and the plots top, x, y in `dir` (created).
+/// sole_force_l/_r, sole_true_l/r_x/y/pitch, impulse_x/y, q_true_<Joint> (the simulation's angles),
+/// fell, q_<Joint> (the command)), summary.json and the plots top, x, y in `dir` (created).
 Expected<WalkOutputs> writeMujocoWalkOutputs(const MujocoWalkResult& result,
                                              const std::filesystem::path& dir,
                                              const std::optional<std::filesystem::path>& gnuplot);
