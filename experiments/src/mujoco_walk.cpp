@@ -14,6 +14,60 @@
 namespace rstep::experiments {
 namespace {
 
+// Accumulates StepRealisation frame by frame (until a fall).
+class StepRealisationTracker {
+ public:
+  void observe(const EngineSignals& signals, const MujocoFrame& frame) {
+    if (signals.phase == Phase::kSingleSupport) {
+      const double load = frame.sole_force[index(other(signals.support))];
+      load_sum_ += load;
+      if (load > StepRealisation::kLoadedForce) ++loaded_frames_;
+      ++single_frames_;
+    }
+    if (have_support_ && signals.support != support_) {
+      pending_ = StepRealisation::kSettleFrames;
+      from_ = support_;
+    }
+    support_ = signals.support;
+    have_support_ = true;
+    if (pending_ > 0 && --pending_ == 0) read(signals, frame);
+  }
+  [[nodiscard]] StepRealisation result() const {
+    StepRealisation r = r_;
+    if (r.steps > 0) r.shortfall_mean = shortfall_sum_ / r.steps;
+    if (single_frames_ > 0) {
+      r.swing_load_mean = load_sum_ / single_frames_;
+      r.swing_loaded_fraction = static_cast<double>(loaded_frames_) / single_frames_;
+    }
+    return r;
+  }
+
+ private:
+  void read(const EngineSignals& signals, const MujocoFrame& frame) {
+    const Side to = other(from_);
+    const Eigen::Vector2d commanded =
+        (signals.foot[index(to)].position_world - signals.foot[index(from_)].position_world)
+            .head<2>();
+    const Eigen::Vector2d made =
+        (frame.sole_true[index(to)] - frame.sole_true[index(from_)]).head<2>();
+    const double shortfall = (commanded - made).norm();
+    ++r_.steps;
+    shortfall_sum_ += shortfall;
+    r_.shortfall_max = std::max(r_.shortfall_max, shortfall);
+    r_.commanded_max = std::max(r_.commanded_max, commanded.norm());
+  }
+
+  StepRealisation r_;
+  double shortfall_sum_ = 0;
+  double load_sum_ = 0;
+  int loaded_frames_ = 0;
+  int single_frames_ = 0;
+  Side support_ = Side::kLeft;
+  Side from_ = Side::kLeft;
+  bool have_support_ = false;
+  int pending_ = 0;
+};
+
 // Building a model goes through mj_loadXML, which MuJoCo 2.2.2 does not document as safe to
 // call from several threads at once (trials run in parallel): one model is built at a time
 // (about 4 ms each; the simulations then run concurrently, each on its own mjModel/mjData).
@@ -178,6 +232,7 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
   }
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   WalkSummaryTracker tracker;
+  StepRealisationTracker steps_made;
   MujocoWalkSummary& ms = result.summary;
   double fall_end = -1;
   for (std::int64_t k = 0; k < frames; ++k) {
@@ -217,6 +272,7 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
     row.joints = command.angles;
     frame.impulse_world = sim.appliedImpulseWorld();
     tracker.observe(*engine, row, t, dt, request.walk);
+    if (!tracker.summary.fell && !row.fell) steps_made.observe(row.signals, frame);
     if (!row.fell) ms.max_tilt = std::max(ms.max_tilt, frame.torso_tilt);
     if (options.log) {
       result.rows.push_back(row);
@@ -235,6 +291,7 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
   }
   tracker.finish(*engine);
   ms.walk = tracker.summary;
+  ms.step_realisation = steps_made.result();
   result.footsteps = std::move(tracker.footsteps);
   ms.applied_impulse_world = sim.appliedImpulseWorld();
   for (const mujoco::Push& p : options.pushes) ms.pushes.push_back(mujoco::describe(p));
@@ -278,6 +335,15 @@ std::string mujocoWalkSummaryJson(const MujocoWalkResult& result) {
                ? jsonNumber(std::atan2(impulse.y(), impulse.x()) * 180.0 / std::numbers::pi)
                : "null")
       .add("push_descriptions", pushes);
+  const StepRealisation& r = s.step_realisation;
+  JsonObject steps;
+  steps.add("steps", static_cast<double>(r.steps))
+      .add("shortfall_mean", r.shortfall_mean)
+      .add("shortfall_max", r.shortfall_max)
+      .add("commanded_max", r.commanded_max)
+      .add("swing_load_mean", r.swing_load_mean)
+      .add("swing_loaded_fraction", r.swing_loaded_fraction);
+  json.add("step_realisation", steps.text(4));
   if (o.pendulum) {
     JsonObject p;
     p.add("release_time", o.pendulum->time)

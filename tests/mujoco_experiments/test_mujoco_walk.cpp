@@ -64,6 +64,40 @@ TEST(MujocoWalk, ASeededPushTrialReproducesItsLogExactly) {
   EXPECT_NE(write(walk(openLoop(), pushedWalk(8)), "c"), a);
 }
 
+TEST(MujocoWalk, TheStepRealisationComparesTheCommandedStepsWithTheTrueOnes) {
+  ex::MujocoWalkOptions o;
+  o.duration = 4.0;
+  const ex::MujocoWalkResult r = walk(openLoop(), o);
+  ASSERT_FALSE(r.summary.walk.fell);
+  const ex::StepRealisation& s = r.summary.step_realisation;
+  // Every change of support is read: as many as the engine counts steps, give or take the
+  // start and the last one (read 5 frames late).
+  EXPECT_GE(s.steps, 8);
+  EXPECT_NEAR(s.steps, r.summary.walk.steps, 2);
+  // Undisturbed on the stiff servos the feet land within a centimetre of their command; a step
+  // spans the feet's lateral distance (0.1 m) and a few centimetres forward.
+  EXPECT_LT(s.shortfall_mean, 0.01);
+  EXPECT_GE(s.shortfall_max, s.shortfall_mean);
+  EXPECT_GT(s.commanded_max, 0.09);
+  EXPECT_LT(s.commanded_max, 0.13);
+  // The swing load, recounted from the log's single-support frames.
+  double load = 0;
+  int loaded = 0;
+  int frames = 0;
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    const EngineSignals& signals = r.rows[k].signals;
+    if (signals.phase != Phase::kSingleSupport) continue;
+    const double f = r.frames[k].sole_force[index(other(signals.support))];
+    load += f;
+    loaded += f > ex::StepRealisation::kLoadedForce ? 1 : 0;
+    ++frames;
+  }
+  ASSERT_GT(frames, 0);
+  EXPECT_NEAR(s.swing_load_mean, load / frames, 1e-9);
+  EXPECT_NEAR(s.swing_loaded_fraction, static_cast<double>(loaded) / frames, 1e-12);
+  EXPECT_NE(ex::mujocoWalkSummaryJson(r).find("\"step_realisation\": {"), std::string::npos);
+}
+
 TEST(MujocoWalk, TheLogFollowsTheLoopFrameByFrame) {
   ex::MujocoWalkOptions o;
   o.duration = 1.0;

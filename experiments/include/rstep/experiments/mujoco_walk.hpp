@@ -96,6 +96,20 @@ struct MujocoFrame {
   JointAngles joints_true{};  ///< the simulation's exact joint angles [rad]
 };
 
+/// Whether the feet go where they are sent (before a fall): each step read a few frames after
+/// the planned support foot changed, the commanded step (new sole minus old) against the true
+/// one, and the load on the swing sole in single support.
+struct StepRealisation {
+  static constexpr int kSettleFrames = 5;      ///< frames after the change of support
+  static constexpr double kLoadedForce = 5.0;  ///< a swing sole above this is loaded [N]
+  int steps = 0;                               ///< steps read
+  double shortfall_mean = 0;                   ///< mean |commanded - true step| [m]
+  double shortfall_max = 0;                    ///< [m]
+  double commanded_max = 0;                    ///< the longest commanded step [m]
+  double swing_load_mean = 0;                  ///< mean swing-sole force in single support [N]
+  double swing_loaded_fraction = 0;            ///< share of those frames above kLoadedForce
+};
+
 struct MujocoWalkSummary {
   /// fell, fall_time, steps, modified_steps, errors, average speed: as on the LIPM plant;
   /// fall_reason "tilt" or "body_contact".
@@ -106,6 +120,7 @@ struct MujocoWalkSummary {
   std::vector<std::string> pushes;  ///< mujoco::describe() of each push
   mujoco::PendulumReport pendulum;
   int video_frames = 0;
+  StepRealisation step_realisation;
 };
 
 struct MujocoWalkResult {
