@@ -168,6 +168,34 @@ TEST(CliConfig, ChecksAFileAndPrintsItsEffectiveParameters) {
   EXPECT_EQ(rstep("config --defaults --markdown").exit_code, 2);
 }
 
+TEST(CliConfig, ChecksAndPrintsARobotDescription) {
+  const std::string shipped = RSTEP_SOURCE_DIR "/data/robots/nao_v5.yaml";
+  const Outcome ok = rstep("config --check-robot " + shipped);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.out, shipped + ": ok\n");
+
+  TempDir dir;
+  const std::string printed = (dir.path() / "printed.yaml").string();
+  const Outcome print = rstep("config --print-robot " + shipped);
+  EXPECT_EQ(print.exit_code, 0) << print.err;
+  EXPECT_NE(print.out.find("      max_torque: 3.023"), std::string::npos) << print.out;
+  std::ofstream(printed) << print.out;
+  const Outcome again = rstep("config --print-robot " + printed);  // the printed file reads back
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, print.out);
+
+  const std::string bad = (dir.path() / "bad.yaml").string();
+  std::string text = readFile(shipped);
+  text.replace(text.find("control_period: 0.01"), 20, "control_period: 0");
+  std::ofstream(bad) << text;
+  const Outcome refused = rstep("config --check-robot " + bad);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.out, "");
+  EXPECT_EQ(refused.err,
+            "rstep config: control_period = 0 (" + bad + " line 10): must be finite and > 0 (s)\n");
+  EXPECT_EQ(rstep("config --check-robot " + shipped + " --print-robot " + shipped).exit_code, 2);
+}
+
 // ---------------------------------------------------------------------------------------------
 // rstep lipm-example
 

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "rstep/core/common/parameter_declaration.hpp"
 #include "rstep/core/engine/walking_engine.hpp"
@@ -65,6 +68,67 @@ TEST(ParameterDeclaration, TheCheckVisitorNamesTheFirstRefusedFieldWithItsPrefix
   e = Example{};
   e.mode = static_cast<Mode>(5);
   EXPECT_EQ(checkDeclared(e, "part")->message(), "part.mode = 5: must be one of a, b");
+}
+
+// The kinds the robot description uses: a point, an optional number, a repeated section.
+struct Part {
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  std::optional<double> limit;
+};
+struct Body {
+  std::string name = "body";
+  std::array<Part, 2> parts{};
+};
+constexpr std::array<std::string_view, 2> kPartNames{"first", "second"};
+template <class V>
+void visit(Part& p, V& v) {
+  v.point({"at", "m", Range::closed(-1, 1), "a point"}, numbersOf(p.at));
+  v.optionalNumber({"limit", "N m", Range::positive(), "a limit"}, p.limit);
+}
+template <class V>
+void visit(Body& b, V& v) {
+  v.text("name", "a name", b.name);
+  visitEach(v, "parts", "the parts", kPartNames, "<part>",
+            [&](std::size_t i) { visit(b.parts[i], v); });
+}
+
+/// Records the dotted name of every section the visitor enters.
+struct SectionNames {
+  template <class F>
+  void section(std::string_view key, std::string_view, F&& f) {
+    path.emplace_back(key);
+    std::string name;
+    for (const std::string& part : path) name.append(name.empty() ? "" : ".").append(part);
+    names.push_back(name);
+    f();
+    path.pop_back();
+  }
+  void point(const Field&, Numbers) {}
+  void optionalNumber(const Field&, std::optional<double>&) {}
+  void text(std::string_view, std::string_view, std::string&) {}
+  std::vector<std::string> path;
+  std::vector<std::string> names;
+};
+
+TEST(ParameterDeclaration, ARepeatedSectionIsASectionPerName) {
+  Body b;
+  SectionNames visitor;
+  visit(b, visitor);
+  EXPECT_EQ(visitor.names, (std::vector<std::string>{"parts", "parts.first", "parts.second"}));
+}
+
+TEST(ParameterDeclaration, PointsAreRefusedWholeAndAbsentOptionalsPass) {
+  Body b;
+  EXPECT_FALSE(checkDeclared(b, ""));
+  b.parts[1].at.y() = 2;
+  EXPECT_EQ(checkDeclared(b, "")->message(),
+            "parts.second.at = (0, 2, 0): must be finite and in [-1, 1] (m)");
+  b = Body{};
+  b.parts[0].limit = 0;
+  EXPECT_EQ(checkDeclared(b, "body")->message(),
+            "body.parts.first.limit = 0: must be finite and > 0 (N m)");
+  b.parts[0].limit.reset();
+  EXPECT_FALSE(checkDeclared(b, "body"));
 }
 
 TEST(ParameterDeclaration, DiagonalsAreVisitedInPlace) {

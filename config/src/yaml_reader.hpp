@@ -4,7 +4,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <Eigen/Core>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -71,72 +70,33 @@ class MapReader {
   MapReader(const Source& source, YAML::Node node, std::string name)
       : source_(source), node_(std::move(node)), name_(std::move(name)) {
     if (!node_.IsMap()) {
-      throw Failure{Error{name_.empty() ? "file" : name_, source_.shown(node_),
-                          "must be a map of keys (docs/robot.md)"}};
+      throw Failure{
+          Error{name_.empty() ? "file" : name_, source_.shown(node_), "must be a map of keys"}};
     }
   }
 
   [[nodiscard]] const std::string& name() const { return name_; }
 
-  /// The value of a required key.
-  YAML::Node required(std::string_view key, std::string_view what) {
-    seen_.emplace_back(key);
-    const YAML::Node& map = node_;  // const: a lookup must never insert
-    YAML::Node child = map[std::string(key)];
-    if (!child.IsDefined()) {
-      const std::string parent = name_.empty() ? "the top level" : name_;
-      throw Failure{Error{dotted(name_, key), "(missing)",
-                          "required: " + std::string(what) + "; missing from " + parent + " (" +
-                              source_.where(node_) + ")"}};
-    }
-    return child;
+  /// Refuses a map without `key` ("(missing)", what it must be, the map's line); the key is
+  /// then read with the optional readers below.
+  void need(std::string_view key, std::string_view what) const {
+    if (lookup(key).IsDefined()) return;
+    const std::string parent = name_.empty() ? "the top level" : name_;
+    throw Failure{Error{dotted(name_, key), "(missing)",
+                        "required: " + std::string(what) + "; missing from " + parent + " (" +
+                            source_.where(node_) + ")"}};
   }
 
   /// The value of an optional key (undefined if absent).
   YAML::Node optional(std::string_view key) {
     seen_.emplace_back(key);
-    const YAML::Node& map = node_;
-    return map[std::string(key)];
-  }
-
-  MapReader map(std::string_view key) {
-    return MapReader(source_, required(key, "a map"), dotted(name_, key));
-  }
-
-  double number(std::string_view key, std::string_view unit) {
-    return toNumber(required(key, "a number (" + std::string(unit) + ")"), dotted(name_, key),
-                    unit);
+    return lookup(key);
   }
 
   std::optional<double> optionalNumber(std::string_view key, std::string_view unit) {
     const YAML::Node child = optional(key);
     if (!child.IsDefined()) return std::nullopt;
     return toNumber(child, dotted(name_, key), unit);
-  }
-
-  template <int N>
-  Eigen::Matrix<double, N, 1> vector(std::string_view key, std::string_view unit) {
-    const std::string what =
-        "a list of " + std::to_string(N) + " numbers (" + std::string(unit) + ")";
-    const YAML::Node child = required(key, what);
-    const std::string name = dotted(name_, key);
-    if (!child.IsSequence() || child.size() != static_cast<std::size_t>(N)) {
-      throw Failure{Error{name, source_.shown(child), "must be " + what}};
-    }
-    Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) {
-      v[i] =
-          toNumber(child[static_cast<std::size_t>(i)], name + "[" + std::to_string(i) + "]", unit);
-    }
-    return v;
-  }
-
-  std::string text(std::string_view key) {
-    const YAML::Node child = required(key, "a text");
-    if (!child.IsScalar()) {
-      throw Failure{Error{dotted(name_, key), source_.shown(child), "must be a text"}};
-    }
-    return child.Scalar();
   }
 
   // Optional keys that override a default (the engine parameters): absent keys keep it.
@@ -152,6 +112,14 @@ class MapReader {
     }
     target = static_cast<int>(v);
   }
+  void set(std::string_view key, std::string& target) {
+    const YAML::Node child = optional(key);
+    if (!child.IsDefined()) return;
+    if (!child.IsScalar()) {
+      throw Failure{Error{dotted(name_, key), source_.shown(child), "must be a text"}};
+    }
+    target = child.Scalar();
+  }
   void set(std::string_view key, bool& target) {
     const YAML::Node child = optional(key);
     if (!child.IsDefined()) return;
@@ -160,10 +128,6 @@ class MapReader {
       return;
     }
     throw Failure{Error{dotted(name_, key), source_.shown(child), "must be true or false"}};
-  }
-  template <int N>
-  void set(std::string_view key, std::string_view unit, Eigen::Matrix<double, N, 1>& target) {
-    if (optional(key).IsDefined()) target = vector<N>(key, unit);
   }
   /// An optional list of `size` numbers written to data[i * stride].
   void set(std::string_view key, std::string_view unit, double* data, int size, int stride) {
@@ -215,6 +179,11 @@ class MapReader {
   }
 
  private:
+  [[nodiscard]] YAML::Node lookup(std::string_view key) const {
+    const YAML::Node& map = node_;  // const: a lookup must never insert
+    return map[std::string(key)];
+  }
+
   double toNumber(const YAML::Node& node, const std::string& name, std::string_view unit) const {
     if (node.IsScalar()) {
       std::string text = node.Scalar();

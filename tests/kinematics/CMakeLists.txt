@@ -12,6 +12,7 @@ endfunction()
 
 rstep_test(test_kinematics
   test_robot_description.cpp
+  test_robot_loader.cpp
   test_nao_kinematics.cpp
 )
 rstep_kinematics_setup(test_kinematics)

@@ -9,6 +9,7 @@
 
 #include "mujoco_test_support.hpp"
 #include "rstep/config/parameter_text.hpp"
+#include "rstep/mujoco/declared_options.hpp"
 #include "rstep/mujoco/model.hpp"
 
 namespace rstep::test {
@@ -228,14 +229,35 @@ TEST(MujocoModel, BrokenMjcfGivesMujocosMessage) {
   EXPECT_NE(m.error().allowed.find("nonsense"), std::string::npos) << m.error().message();
 }
 
-TEST(MujocoModel, TheDocsTableOfTheOptionsIsTheirDeclaration) {
+TEST(MujocoModel, TheDocsTablesOfTheOptionsAreTheirDeclarations) {
   std::ifstream in(RSTEP_SOURCE_DIR "/docs/simulation.md");
   std::ostringstream docs;
   docs << in.rdbuf();
-  EXPECT_NE(docs.str().find(
-                config::declaredTable(ModelOptions{}, "mujoco", mujoco::kModelOptionsMeaning)),
-            std::string::npos)
-      << "regenerate the table in docs/simulation.md: rstep config --markdown";
+  int tables = 0;
+  mujoco::forEachDeclaredOptions([&](const auto& options, std::string_view prefix,
+                                     std::string_view meaning) {
+    ++tables;
+    EXPECT_NE(docs.str().find(config::declaredTable(options, prefix, meaning)), std::string::npos)
+        << "regenerate the table of " << meaning
+        << " in docs/simulation.md: rstep config --markdown";
+  });
+  EXPECT_EQ(tables, 8);
+}
+
+TEST(MujocoModel, TheBeamAndThePendulumAreCheckedByTheirDeclarations) {
+  ModelOptions o;
+  o.beam = mujoco::BeamOptions{};
+  o.beam->center_world.y() = 11;
+  auto e = mujoco::validate(o);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->message(),
+            "mujoco.beam.center_world = (0.15, 11): must be finite and in [-10, 10] (m)");
+  o = ModelOptions{};
+  o.pendulum = mujoco::PendulumOptions{};
+  o.pendulum->radius = 0.3;
+  e = mujoco::validate(o);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->message(), "mujoco.pendulum.radius = 0.3: must be finite and in [0.005, 0.2] (m)");
 }
 
 }  // namespace

@@ -230,6 +230,15 @@ TEST(MujocoSimulation, TheBeamIsGround) {
   EXPECT_EQ(bodies.size(), 2u);  // the feet
 }
 
+TEST(MujocoStance, AnOptionOutOfRangeIsRefusedByItsName) {
+  mujoco::StanceOptions o;
+  o.com_height = 0.4;
+  const auto pose = mujoco::standingPose(naoV5Kinematics(), o);
+  ASSERT_FALSE(pose);
+  EXPECT_EQ(pose.error().message(),
+            "stance.com_height = 0.4: must be finite and in [0.18, 0.3] (m)");
+}
+
 TEST(MujocoSimulation, BadOptionsAreRefusedWithTheirNameValueAndRange) {
   const auto refused = [](const SimulationOptions& o) {
     auto sim = NaoSimulation::create(naoV5(), o);
@@ -237,7 +246,7 @@ TEST(MujocoSimulation, BadOptionsAreRefusedWithTheirNameValueAndRange) {
   };
   SimulationOptions o;
   o.delay_frames = 40;
-  EXPECT_EQ(refused(o).message(), "mujoco.delay_frames = 40: must be in [0, 32]");
+  EXPECT_EQ(refused(o).message(), "mujoco.delay_frames = 40: must be an integer in 0..32 (frames)");
   o = SimulationOptions{};
   o.model.timestep = 0.0015;
   EXPECT_EQ(refused(o).parameter, "mujoco.timestep");

@@ -37,7 +37,10 @@ TEST(MujocoVideo, BadOptionsAreRefused) {
   o.width = 641;
   auto e = mujoco::validate(o);
   ASSERT_TRUE(e);
-  EXPECT_EQ(e->message(), "mujoco.video.width = 641: must be even, in [16, 1920] (px)");
+  EXPECT_EQ(e->message(), "mujoco.video.width = 641: must be even (px; H.264 needs it)");
+  o.width = 2000;
+  EXPECT_EQ(mujoco::validate(o)->message(),
+            "mujoco.video.width = 2000: must be an integer in 16..1920 (px)");
 }
 
 TEST(MujocoVideo, RendersAFewFramesIntoAnMp4) {

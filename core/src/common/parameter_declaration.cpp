@@ -43,6 +43,12 @@ std::optional<Error> checkNumber(std::string_view name, double value, const Rang
   return Error{std::string(name), formatValue(value), allowed};
 }
 
+std::string formatPoint(const Numbers& values) {
+  std::string text = "(";
+  for (int i = 0; i < values.size; ++i) text.append(i ? ", " : "").append(formatValue(values[i]));
+  return text + ")";
+}
+
 std::string listChoices(const std::string_view* names, std::size_t count) {
   std::string text = "one of ";
   for (std::size_t i = 0; i < count; ++i) text.append(i ? ", " : "").append(names[i]);
@@ -72,6 +78,19 @@ void DeclaredRangeCheck::numbers(const Field& f, Numbers values) {
     key.append("[").append(std::to_string(i)).append("]");
     error = checkNumber(name(key), values[i], f.range, f.unit);
   }
+}
+
+void DeclaredRangeCheck::point(const Field& f, Numbers values) {
+  for (int i = 0; i < values.size && !error; ++i) {
+    if (auto e = checkNumber(name(f.key), values[i], f.range, f.unit)) {
+      e->value = formatPoint(values);
+      error = std::move(e);
+    }
+  }
+}
+
+void DeclaredRangeCheck::optionalNumber(const Field& f, std::optional<double>& value) {
+  if (value && !error) error = checkNumber(name(f.key), *value, f.range, f.unit);
 }
 
 }  // namespace rstep

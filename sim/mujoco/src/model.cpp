@@ -15,13 +15,10 @@
 #include <utility>
 #include <vector>
 
-#include "check.hpp"
 #include "rstep/core/robot/nao_kinematics.hpp"
 
 namespace rstep::mujoco {
 namespace {
-
-using detail::checkRange;
 
 using Eigen::Vector3d;
 
@@ -367,24 +364,9 @@ Vector3d linkBoxSize(std::string_view link) {
 std::optional<Error> validate(const ModelOptions& o) {
   if (auto e = checkDeclared(o, "mujoco")) return e;
   if (o.beam) {
-    const BeamOptions& b = *o.beam;
-    if (!b.center_world.allFinite() || b.center_world.cwiseAbs().maxCoeff() > 10) {
-      return Error{"mujoco.beam.center",
-                   formatValue(b.center_world.x()) + ", " + formatValue(b.center_world.y()),
-                   "must be finite, |x|, |y| <= 10 (m)"};
-    }
-    if (auto e = checkRange("beam.yaw", b.yaw, -std::numbers::pi, std::numbers::pi, false, "rad")) {
-      return e;
-    }
-    if (auto e = checkRange("beam.length", b.length, 0, 10, true, "m")) return e;
-    if (auto e = checkRange("beam.width", b.width, 0.001, 0.1, false, "m")) return e;
+    if (auto e = checkDeclared(*o.beam, "mujoco.beam")) return e;
   }
-  if (o.pendulum) {
-    const PendulumOptions& p = *o.pendulum;
-    if (auto e = checkRange("pendulum.mass", p.mass, 0, 20, true, "kg")) return e;
-    if (auto e = checkRange("pendulum.length", p.length, 0.1, 3, false, "m")) return e;
-    if (auto e = checkRange("pendulum.radius", p.radius, 0.005, 0.2, false, "m")) return e;
-  }
+  if (o.pendulum) return checkDeclared(*o.pendulum, "mujoco.pendulum");
   return std::nullopt;
 }
 

@@ -7,12 +7,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "check.hpp"
-
 namespace rstep::mujoco {
 namespace {
-
-using detail::checkRange;
 
 using Eigen::Matrix3d;
 using Eigen::Vector2d;
@@ -29,8 +25,7 @@ constexpr double kPendulumCatchDelay = 0.05;
 constexpr double kPendulumMaxContact = 0.2;
 
 std::optional<Error> checkPush(const Push& p, const std::string& name) {
-  if (auto e = checkRange(name + ".start", p.start, 0, 1e6, false, "s")) return e;
-  if (auto e = checkRange(name + ".duration", p.duration, 0, 10, true, "s")) return e;
+  if (auto e = checkDeclared(p, "mujoco." + name)) return e;
   const double f = p.force_world.norm();
   if (!std::isfinite(f) || f > 1000) {
     return Error{"mujoco." + name + ".force", formatValue(f), "|F| must be finite, <= 1000 (N)"};
@@ -106,50 +101,24 @@ std::string describe(const Push& push) {
 
 std::optional<Error> validate(const SimulationOptions& o) {
   if (auto e = validate(o.model)) return e;
-  if (o.delay_frames < 0 || o.delay_frames > SensorParameters::kMaxDelay) {
-    return Error{"mujoco.delay_frames", std::to_string(o.delay_frames), "must be in [0, 32]"};
-  }
-  if (o.command_delay_frames < 0 || o.command_delay_frames > 10) {
-    return Error{"mujoco.command_delay_frames", std::to_string(o.command_delay_frames),
-                 "must be in [0, 10]"};
-  }
-  if (auto e = checkRange("joint_noise", o.joint_noise, 0, 0.1, false, "rad")) return e;
-  if (auto e = checkRange("body_angle_noise", o.body_angle_noise, 0, 0.1, false, "rad")) return e;
-  if (auto e = checkRange("gyro_noise", o.gyro_noise, 0, 1, false, "rad/s")) return e;
-  if (auto e = checkRange("accelerometer_noise", o.accelerometer_noise, 0, 5, false, "m/s^2")) {
-    return e;
-  }
-  if (auto e = checkRange("fsr_noise", o.fsr_noise, 0, 5, false, "N")) return e;
-  if (auto e = checkRange("fall_tilt", o.fall_tilt, 0, std::numbers::pi / 2, true, "rad")) {
-    return e;
-  }
+  if (auto e = checkDeclared(o, "mujoco")) return e;
   if (o.pushes.size() > kMaxPushes) {
     return Error{"mujoco.pushes", std::to_string(o.pushes.size()) + " pushes", "at most 64"};
   }
   for (std::size_t i = 0; i < o.pushes.size(); ++i) {
     if (auto e = checkPush(o.pushes[i], "pushes[" + std::to_string(i) + "]")) return e;
   }
-  if (o.pendulum_release) {
-    const PendulumRelease& r = *o.pendulum_release;
-    if (!o.model.pendulum) {
-      return Error{"mujoco.pendulum_release", "set", "needs model.pendulum (the pendulum body)"};
-    }
-    if (auto e = checkRange("pendulum_release.time", r.time, 0, 1e6, false, "s")) return e;
-    const double max_momentum = o.model.pendulum->mass * maxPendulumSpeed(*o.model.pendulum);
-    if (auto e = checkRange("pendulum_release.momentum", r.momentum, 0, max_momentum, true,
-                            "N s; the largest a release from the top gives this pendulum")) {
-      return e;
-    }
-    if (auto e = checkRange("pendulum_release.azimuth", r.azimuth, -std::numbers::pi,
-                            std::numbers::pi, false, "rad")) {
-      return e;
-    }
-    if (auto e = checkRange("pendulum_release.hit_height", r.hit_height, -0.05, 0.12, false,
-                            "m above the torso origin")) {
-      return e;
-    }
+  if (!o.pendulum_release) return std::nullopt;
+  const PendulumRelease& r = *o.pendulum_release;
+  if (!o.model.pendulum) {
+    return Error{"mujoco.pendulum_release", "set", "needs model.pendulum (the pendulum body)"};
   }
-  return std::nullopt;
+  if (auto e = checkDeclared(r, "mujoco.pendulum_release")) return e;
+  const double max_momentum = o.model.pendulum->mass * maxPendulumSpeed(*o.model.pendulum);
+  return checkNumber(
+      "mujoco.pendulum_release.momentum", r.momentum,
+      Range::leftOpen(0, max_momentum, "the largest a release from the top gives this pendulum"),
+      "N s");
 }
 
 std::string_view name(FallReason reason) {

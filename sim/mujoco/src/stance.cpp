@@ -5,20 +5,8 @@
 #include <string>
 
 namespace rstep::mujoco {
-namespace {
-
-std::optional<Error> checkRange(const char* name, double value, double lo, double hi) {
-  if (std::isfinite(value) && value >= lo && value <= hi) return std::nullopt;
-  return Error{std::string("stance.") + name, formatValue(value),
-               "must be in [" + formatValue(lo) + ", " + formatValue(hi) + "] (m)"};
-}
-
-}  // namespace
-
 Expected<JointAngles> standingPose(const NaoKinematics& kinematics, const StanceOptions& o) {
-  if (auto e = checkRange("com_height", o.com_height, 0.18, 0.30)) return *e;
-  if (auto e = checkRange("com_ahead", o.com_ahead, -0.05, 0.08)) return *e;
-  if (auto e = checkRange("foot_spacing", o.foot_spacing, 0.06, 0.2)) return *e;
+  if (auto e = checkDeclared(o, "stance")) return *e;
   constexpr double kHalfPi = std::numbers::pi / 2;
   JointAngles q{};
   q[index(Joint::kLShoulderPitch)] = kHalfPi;

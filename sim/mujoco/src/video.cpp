@@ -8,12 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "check.hpp"
-
 namespace rstep::mujoco {
 namespace {
-
-using detail::checkRange;
 
 /// GLFW is initialised once per process for all recorders and terminated with the last one.
 int glfw_users = 0;
@@ -39,17 +35,13 @@ std::string glfwMessage() {
 }  // namespace
 
 std::optional<Error> validate(const VideoOptions& o) {
-  const auto size = [](const char* name, int value, int hi) -> std::optional<Error> {
-    if (value >= 16 && value <= hi && value % 2 == 0) return std::nullopt;
-    return Error{std::string("mujoco.video.") + name, std::to_string(value),
-                 "must be even, in [16, " + std::to_string(hi) + "] (px)"};
-  };
-  if (auto e = size("width", o.width, 1920)) return e;
-  if (auto e = size("height", o.height, 1080)) return e;
-  if (auto e = checkRange("video.fps", o.fps, 1, 100, false, "1/s")) return e;
-  if (auto e = checkRange("video.distance", o.distance, 0, 10, true, "m")) return e;
-  if (auto e = checkRange("video.azimuth", o.azimuth, -360, 360, false, "deg")) return e;
-  if (auto e = checkRange("video.elevation", o.elevation, -90, 90, false, "deg")) return e;
+  if (auto e = checkDeclared(o, "mujoco.video")) return e;
+  for (const auto& [name, size] : {std::pair{"width", o.width}, std::pair{"height", o.height}}) {
+    if (size % 2 != 0) {
+      return Error{std::string("mujoco.video.") + name, std::to_string(size),
+                   "must be even (px; H.264 needs it)"};
+    }
+  }
   return std::nullopt;
 }
 

@@ -1,14 +1,16 @@
 // Loads a robot description (rstep::RobotDescription) from a YAML file such as
-// data/robots/nao_v5.yaml. docs/robot.md documents every key.
+// data/robots/nao_v5.yaml, and writes one. docs/robot.md documents every key.
 //
-// The file's layout mirrors the description: the dotted key of a value is the name that errors
-// print, e.g. "legs.joints.HipRoll.min". Every key is required unless docs/robot.md says it is
-// optional (the motor figures of the arm and head joints); an unknown key is refused, so that a
-// typo cannot silently leave a default in place. After parsing, rstep::validate checks the
-// values; its error gets the line of the offending key.
+// The file's layout is the description's declaration (the visit() functions of
+// robot_description.hpp): the dotted key of a value is the name that errors print, e.g.
+// "legs.joints.HipRoll.min". Every key is required but the declared optional numbers (the motor
+// figures, required on the legs by validate()); an unknown key is refused, so that a typo cannot
+// silently leave a value unset. After parsing, rstep::validate checks the values; its error
+// gets the line of the offending key.
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "rstep/core/common/expected.hpp"
@@ -30,5 +32,13 @@ Expected<RobotDescription> loadRobotDescription(const std::filesystem::path& pat
 /// The same from YAML text; `source` names the text in messages (e.g. a file name).
 Expected<RobotDescription> parseRobotDescription(std::string_view yaml,
                                                  std::string_view source = "<string>");
+
+/// The description as YAML: every key with its value, unit and meaning in a comment; reads back
+/// as the same description (parseRobotDescription).
+std::string robotDescriptionYaml(const RobotDescription& description);
+
+/// The field tables of docs/robot.md: every key of the file with unit, allowed values and
+/// meaning, one table per map (one for all the joints of a chain, one for its links).
+std::string robotDescriptionMarkdown();
 
 }  // namespace rstep::config

@@ -7,9 +7,16 @@
 //   section(key, meaning, f)      f() visits the fields of the named part ("preview", ...)
 //   number(Field, double&)        a real number
 //   integer(Field, int&)          an integer (the range's bounds are integers)
-//   numbers(Field, Numbers)       a fixed-length list (std::array, Eigen vector, diagonal)
+//   numbers(Field, Numbers)       a fixed-length list (std::array, Eigen vector, diagonal),
+//                                 each entry checked and named on its own ("ql[2]")
 //   flag(key, meaning, bool&)
 //   choice(key, meaning, E&, names)  an enum whose values are 0..names.size()-1, by name
+// and, for the structs that use them (the robot description):
+//   text(key, meaning, std::string&)
+//   point(Field, Numbers)         a point or direction, checked and named as a whole
+//   optionalNumber(Field, std::optional<double>&)  a number that may be absent
+// A repeated section (one map per joint, ...) is declared with visitEach(), which a visitor may
+// take whole with each(key, meaning, names, count, placeholder, f) (the docs' tables do).
 #pragma once
 
 #include <array>
@@ -85,6 +92,9 @@ Numbers diagonalOf(Square& m) noexcept {
   return {m.data(), static_cast<int>(m.rows()), static_cast<int>(m.rows()) + 1};
 }
 
+/// "(x, y, z)": a point as messages print it.
+std::string formatPoint(const Numbers& values);
+
 /// The allowed values in words, as messages and the docs print them: "> 0", "in [0.05, 2]",
 /// "in 1..16" (integers); "" for any finite value. The range's note is not included.
 std::string describe(const Range& range, bool integer);
@@ -111,7 +121,10 @@ class DeclaredRangeCheck {
   void number(const Field& f, double& value);
   void integer(const Field& f, int& value);
   void numbers(const Field& f, Numbers values);
+  void point(const Field& f, Numbers values);
+  void optionalNumber(const Field& f, std::optional<double>& value);
   void flag(std::string_view, std::string_view, bool&) noexcept {}
+  void text(std::string_view, std::string_view, std::string&) noexcept {}
   template <class E, std::size_t N>
   void choice(std::string_view key, std::string_view, E& value,
               const std::array<std::string_view, N>& names) {
@@ -126,6 +139,22 @@ class DeclaredRangeCheck {
   [[nodiscard]] std::string name(std::string_view key) const;
   std::vector<std::string_view> path_;
 };
+
+/// Declares the map `key` that holds one section per name (the joints of a chain by joint name,
+/// ...), f(i) declaring the fields of the i-th. A visitor with an each() takes the repetition
+/// whole (with `placeholder`, e.g. "<Joint>", standing for the names); the others visit a
+/// section per name.
+template <class V, std::size_t N, class F>
+void visitEach(V& v, std::string_view key, std::string_view meaning,
+               const std::array<std::string_view, N>& names, std::string_view placeholder, F&& f) {
+  if constexpr (requires { v.each(key, meaning, names.data(), N, placeholder, f); }) {
+    v.each(key, meaning, names.data(), N, placeholder, f);
+  } else {
+    v.section(key, meaning, [&] {
+      for (std::size_t i = 0; i < N; ++i) v.section(names[i], meaning, [&] { f(i); });
+    });
+  }
+}
 
 /// The first declared field of `parameters` outside its range, named "<prefix>.<key>". The
 /// checks between fields that no single range expresses stay in each validate().

@@ -25,6 +25,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -40,20 +41,21 @@ struct mjData_;
 namespace rstep::mujoco {
 
 /// A 5 mm x 5 mm bar lying on the floor (paper experiment E).
+/// Declared in visit(BeamOptions&, V&) below.
 struct BeamOptions {
   Eigen::Vector2d center_world = Eigen::Vector2d(0.15, 0.0);  ///< [m]
   double yaw = 0.0;                                           ///< bar axis from world y [rad]
-  double length = 1.0;                                        ///< [m], (0, 10]
+  double length = 1.0;                                        ///< [m]
   double width = 0.005;                                       ///< cross-section side [m]
 };
 
 /// A pendulum on a hinge that can hit the chest (paper experiment D). The bob is a sphere at
 /// the end of a massless rod; its pivot is a mocap body placed when the pendulum is released
-/// (NaoSimulation::releasePendulum).
+/// (NaoSimulation::releasePendulum). Declared in visit(PendulumOptions&, V&) below.
 struct PendulumOptions {
-  double mass = 1.0;     ///< bob mass [kg], (0, 20]
-  double length = 0.5;   ///< pivot to bob centre [m], [0.1, 3]
-  double radius = 0.04;  ///< bob radius [m], [0.005, 0.2]
+  double mass = 1.0;     ///< bob mass [kg]
+  double length = 0.5;   ///< pivot to bob centre [m]
+  double radius = 0.04;  ///< bob radius [m]
 };
 
 /// How a motor follows its target (docs/simulation.md, "Servos").
@@ -107,7 +109,8 @@ inline constexpr std::array<std::string_view, 3> kServoModelNames{"position", "s
 inline constexpr std::string_view kModelOptionsMeaning =
     "options of the generated model (ModelOptions)";
 
-/// The declaration of every option but the beam and the pendulum (parameter_declaration.hpp).
+/// The declaration of every option but the beam and the pendulum (declared on their own below:
+/// both are optional) (parameter_declaration.hpp).
 template <class V>
 void visit(ModelOptions& o, V& v) {
   v.number(
@@ -159,7 +162,30 @@ void visit(ModelOptions& o, V& v) {
            o.contact_damping_ratio);
 }
 
-/// Names the option ("mujoco.kp", ...), its value and range, or nullopt.
+/// What the beam's and the pendulum's options are, as the docs' tables head them.
+inline constexpr std::string_view kBeamOptionsMeaning = "the beam on the floor (BeamOptions)";
+inline constexpr std::string_view kPendulumOptionsMeaning = "the pendulum (PendulumOptions)";
+
+template <class V>
+void visit(BeamOptions& b, V& v) {
+  v.point({"center_world", "m", Range::closed(-10, 10), "centre of the bar, world (x, y)"},
+          numbersOf(b.center_world));
+  v.number({"yaw", "rad", Range::closed(-std::numbers::pi, std::numbers::pi, "-pi to pi"),
+            "bar axis from world y (0: across the walking direction)"},
+           b.yaw);
+  v.number({"length", "m", Range::leftOpen(0, 10), "length of the bar"}, b.length);
+  v.number({"width", "m", Range::closed(0.001, 0.1), "side of its square cross-section"}, b.width);
+}
+
+template <class V>
+void visit(PendulumOptions& p, V& v) {
+  v.number({"mass", "kg", Range::leftOpen(0, 20), "the bob's mass"}, p.mass);
+  v.number({"length", "m", Range::closed(0.1, 3), "pivot to the bob's centre (massless rod)"},
+           p.length);
+  v.number({"radius", "m", Range::closed(0.005, 0.2), "the bob's radius"}, p.radius);
+}
+
+/// Names the option ("mujoco.kp", "mujoco.beam.length", ...), its value and range, or nullopt.
 std::optional<Error> validate(const ModelOptions& options);
 
 /// A joint's servo as the model has it (kPosition, kSecondOrder) or drives it (kVelocity).

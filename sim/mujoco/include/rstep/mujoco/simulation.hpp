@@ -44,10 +44,11 @@
 namespace rstep::mujoco {
 
 /// A horizontal (or any) force on the torso, constant over [start, start + duration).
+/// visit(Push&, V&) declares start and duration; |force_world| <= 1000 N is checked apart.
 struct Push {
-  double start = 0;                                       ///< [s] since reset(), >= 0
+  double start = 0;                                       ///< [s] since reset()
   Eigen::Vector3d force_world = Eigen::Vector3d::Zero();  ///< [N], |F| <= 1000
-  double duration = 0.1;                                  ///< [s], (0, 10]
+  double duration = 0.1;                                  ///< [s]
 
   [[nodiscard]] Eigen::Vector3d impulseWorld() const { return force_world * duration; }
   /// Horizontal direction of the force, atan2(Fy, Fx) [rad]: pi is a push from the front
@@ -55,17 +56,37 @@ struct Push {
   [[nodiscard]] double azimuth() const { return std::atan2(force_world.y(), force_world.x()); }
 };
 
+template <class V>
+void visit(Push& p, V& v) {
+  v.number({"start", "s", Range::closed(0, 1e6), "since reset()"}, p.start);
+  v.number({"duration", "s", Range::leftOpen(0, 10), "the force is constant over it"}, p.duration);
+}
+
 /// "20 N for 0.5 s towards azimuth 180 deg (from the front): impulse 10 N s".
 std::string describe(const Push& push);
 
-/// When and how the pendulum (ModelOptions::pendulum) is released.
+/// When and how the pendulum (ModelOptions::pendulum) is released. Declared below; the
+/// momentum is further bounded by what a release from the top gives the pendulum.
 struct PendulumRelease {
-  double time = 1.0;                  ///< release time [s] since reset(), >= 0
-  double momentum = 1.13;             ///< bob momentum when it touches the chest [N s], (0, 20]
+  double time = 1.0;                  ///< release time [s] since reset()
+  double momentum = 1.13;             ///< bob momentum when it touches the chest [N s]
   double azimuth = std::numbers::pi;  ///< direction of the bob's velocity at the hit [rad];
                                       ///< pi: from the front, towards -x
-  double hit_height = 0.05;           ///< hit point above the torso origin [m], [-0.05, 0.12]
+  double hit_height = 0.05;           ///< hit point above the torso origin [m]
 };
+
+template <class V>
+void visit(PendulumRelease& r, V& v) {
+  v.number({"time", "s", Range::closed(0, 1e6), "release time since reset()"}, r.time);
+  v.number({"momentum", "N s", Range::positive("at most what a release from the top gives"),
+            "the bob's momentum when it touches the chest"},
+           r.momentum);
+  v.number({"azimuth", "rad", Range::closed(-std::numbers::pi, std::numbers::pi, "-pi to pi"),
+            "direction of the bob's velocity at the hit (pi: from the front, towards -x)"},
+           r.azimuth);
+  v.number({"hit_height", "m", Range::closed(-0.05, 0.12), "hit point above the torso origin"},
+           r.hit_height);
+}
 
 /// What the pendulum did.
 struct PendulumReport {
@@ -75,23 +96,56 @@ struct PendulumReport {
   double impulse_on_robot = 0;     ///< |integral of the contact force| over the hit [N s]
 };
 
-/// Options of the simulation. docs/simulation.md has the table.
+/// Options of the simulation; visit() below declares the scalar ones, docs/simulation.md has
+/// the table.
 struct SimulationOptions {
   ModelOptions model;
-  int delay_frames = 0;          ///< sensor delay [control periods], [0, 32]
-  int command_delay_frames = 0;  ///< a command reaches the servos this late [periods], [0, 10]
+  int delay_frames = 0;          ///< sensor delay [control periods]
+  int command_delay_frames = 0;  ///< a command reaches the servos this late [periods]
   bool fsr = true;               ///< false: the FSRs read 0 N (a robot without FSR data)
   std::uint64_t seed = 1;
-  double joint_noise = 0.0;                 ///< encoder noise std [rad], [0, 0.1]
-  double body_angle_noise = 0.0;            ///< [rad], [0, 0.1]
-  double gyro_noise = 0.0;                  ///< [rad/s], [0, 1]
-  double accelerometer_noise = 0.0;         ///< [m/s^2], [0, 5]
-  double fsr_noise = 0.0;                   ///< [N], [0, 5]
+  double joint_noise = 0.0;                 ///< encoder noise std [rad]
+  double body_angle_noise = 0.0;            ///< [rad]
+  double gyro_noise = 0.0;                  ///< [rad/s]
+  double accelerometer_noise = 0.0;         ///< [m/s^2]
+  double fsr_noise = 0.0;                   ///< [N]
   bool limit_speed = true;                  ///< servo targets move at most max_speed (leg joints)
-  double fall_tilt = std::numbers::pi / 4;  ///< [rad], (0, pi/2]
+  double fall_tilt = std::numbers::pi / 4;  ///< [rad]
   std::vector<Push> pushes;                 ///< at most 64
   std::optional<PendulumRelease> pendulum_release;  ///< needs model.pendulum
 };
+
+inline constexpr std::string_view kSimulationOptionsMeaning =
+    "options of the simulation (SimulationOptions)";
+inline constexpr std::string_view kPendulumReleaseMeaning =
+    "the pendulum's release (PendulumRelease)";
+
+/// The declaration of the options but the model, the seed (any), the pushes (each a Push) and
+/// the pendulum's release (a PendulumRelease).
+template <class V>
+void visit(SimulationOptions& o, V& v) {
+  v.integer({"delay_frames", "frames", Range::closed(0, SensorParameters::kMaxDelay),
+             "sensors() returns the frame this many control periods old"},
+            o.delay_frames);
+  v.integer({"command_delay_frames", "frames", Range::closed(0, 10),
+             "a command reaches the servos this many step()s later"},
+            o.command_delay_frames);
+  v.flag("fsr", "false: every FSR reads 0 N (a robot without FSR data)", o.fsr);
+  v.number({"joint_noise", "rad", Range::closed(0, 0.1),
+            "std of the encoders' Gaussian noise (before quantisation)"},
+           o.joint_noise);
+  v.number({"body_angle_noise", "rad", Range::closed(0, 0.1), "std, roll and pitch"},
+           o.body_angle_noise);
+  v.number({"gyro_noise", "rad/s", Range::closed(0, 1), "std, per axis"}, o.gyro_noise);
+  v.number({"accelerometer_noise", "m/s^2", Range::closed(0, 5), "std, per axis"},
+           o.accelerometer_noise);
+  v.number({"fsr_noise", "N", Range::closed(0, 5), "std, per FSR (the result clamped to >= 0)"},
+           o.fsr_noise);
+  v.flag("limit_speed", "servo targets of the leg joints move at most max_speed", o.limit_speed);
+  v.number({"fall_tilt", "rad", Range::leftOpen(0, std::numbers::pi / 2, "pi/2"),
+            "the fall criterion's tilt"},
+           o.fall_tilt);
+}
 
 /// Names the option ("mujoco.delay_frames", ...), its value and range, or nullopt.
 std::optional<Error> validate(const SimulationOptions& options);

@@ -21,13 +21,25 @@ namespace rstep::mujoco {
 
 /// docs/simulation.md has the table.
 struct VideoOptions {
-  int width = 640;         ///< [px], even, [16, 1920]
-  int height = 480;        ///< [px], even, [16, 1080]
-  double fps = 25;         ///< frames per simulated second, [1, 100]
-  double distance = 1.3;   ///< camera distance from the torso [m], (0, 10]
-  double azimuth = 135.0;  ///< camera azimuth [deg] (MuJoCo's convention), [-360, 360]
-  double elevation = -15;  ///< camera elevation [deg], [-90, 90]
+  int width = 640;         ///< [px], even
+  int height = 480;        ///< [px], even
+  double fps = 25;         ///< frames per simulated second
+  double distance = 1.3;   ///< camera distance from the torso [m]
+  double azimuth = 135.0;  ///< camera azimuth [deg] (MuJoCo's convention)
+  double elevation = -15;  ///< camera elevation [deg]
 };
+
+/// The declaration of the options; the sizes must be even besides (H.264).
+template <class V>
+void visit(VideoOptions& o, V& v) {
+  v.integer({"width", "px", Range::closed(16, 1920), "image width, even"}, o.width);
+  v.integer({"height", "px", Range::closed(16, 1080), "image height, even"}, o.height);
+  v.number({"fps", "1/s", Range::closed(1, 100), "frames per simulated second"}, o.fps);
+  v.number({"distance", "m", Range::leftOpen(0, 10), "camera distance from the torso"}, o.distance);
+  v.number({"azimuth", "deg", Range::closed(-360, 360), "camera azimuth (MuJoCo's convention)"},
+           o.azimuth);
+  v.number({"elevation", "deg", Range::closed(-90, 90), "camera elevation"}, o.elevation);
+}
 
 std::optional<Error> validate(const VideoOptions& options);
 
