@@ -9,7 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -145,9 +144,6 @@ class MapReader {
     }
   }
   /// An optional text that must be one of `choices`; returns its index, or -1 if absent.
-  int choice(std::string_view key, std::initializer_list<std::string_view> choices) {
-    return choice(key, choices.begin(), choices.size());
-  }
   int choice(std::string_view key, const std::string_view* choices, std::size_t count) {
     const YAML::Node child = optional(key);
     if (!child.IsDefined()) return -1;
