@@ -150,8 +150,7 @@ TEST(RobotLoader, ABadValueIsRefusedWithItsKeyValueLineAndRange) {
 TEST(RobotLoader, AJointOutsideMinusPiToPiIsRefused) {
   const Error e = errorOf(edited("max: 2.11255", "max: 4"));
   EXPECT_EQ(e.parameter, "legs.joints.KneePitch.max") << e.message();
-  EXPECT_NE(e.allowed.find("in [-3.141592654, 3.141592654] (rad; -pi to pi)"),
-            std::string::npos)
+  EXPECT_NE(e.allowed.find("in [-3.141592654, 3.141592654] (rad; -pi to pi)"), std::string::npos)
       << e.message();
 }
 
