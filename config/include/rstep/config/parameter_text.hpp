@@ -81,8 +81,11 @@ class YamlWriteVisitor {
   void line(const std::string& content, const std::string& comment) {
     std::string out(static_cast<std::size_t>(indent_), ' ');
     out += content;
-    if (out.size() < 30) out.resize(30, ' ');
-    text_.append(out).append("  # ").append(comment).append("\n");
+    if (!comment.empty()) {
+      if (out.size() < 30) out.resize(30, ' ');
+      out.append("  # ").append(comment);
+    }
+    text_.append(out).append("\n");
   }
 
   int indent_ = 0;

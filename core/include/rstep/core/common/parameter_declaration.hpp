@@ -143,7 +143,7 @@ class DeclaredRangeCheck {
 /// Declares the map `key` that holds one section per name (the joints of a chain by joint name,
 /// ...), f(i) declaring the fields of the i-th. A visitor with an each() takes the repetition
 /// whole (with `placeholder`, e.g. "<Joint>", standing for the names); the others visit a
-/// section per name.
+/// section per name, without a meaning of its own.
 template <class V, std::size_t N, class F>
 void visitEach(V& v, std::string_view key, std::string_view meaning,
                const std::array<std::string_view, N>& names, std::string_view placeholder, F&& f) {
@@ -151,7 +151,7 @@ void visitEach(V& v, std::string_view key, std::string_view meaning,
     v.each(key, meaning, names.data(), N, placeholder, f);
   } else {
     v.section(key, meaning, [&] {
-      for (std::size_t i = 0; i < N; ++i) v.section(names[i], meaning, [&] { f(i); });
+      for (std::size_t i = 0; i < N; ++i) v.section(names[i], {}, [&] { f(i); });
     });
   }
 }

@@ -201,11 +201,9 @@ void visit(JointDescription& j, V& v) {
   v.optionalNumber(
       {"max_speed", "rad/s", Range::positive(), "speed limit (required on a leg joint)"},
       j.max_speed);
-  v.optionalNumber(
-      {"stall_torque", "N m", Range::positive(),
-       "the motor's stall torque through the gearbox (the simulator's real_nao profile "
-       "needs it for the legs)"},
-      j.stall_torque);
+  v.optionalNumber({"stall_torque", "N m", Range::positive(),
+                    "the motor's stall torque through the gearbox (the real_nao profile's servos)"},
+                   j.stall_torque);
 }
 
 template <class V>
