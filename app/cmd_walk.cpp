@@ -15,6 +15,7 @@
 #include "rstep/experiments/report.hpp"
 #include "rstep/experiments/walk.hpp"
 #ifdef RSTEP_HAVE_MPC
+#include "rstep/mpc/mpc_balance.hpp"
 #include "rstep/mpc/mpc_walk.hpp"
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
@@ -251,7 +252,8 @@ struct MujocoFlags {
 /// `rstep walk --plant mujoco`: the walking engine in closed loop with the MuJoCo Nao.
 int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool delay_given,
                          const MujocoFlags& flags, const RobotDescription& robot,
-                         EngineParameters parameters, const std::string& out) {
+                         EngineParameters parameters, const std::string& out,
+                         const std::string& controller, const std::string& solver) {
   if (walk.com_noise_std.any() || walk.zmp_noise_std.any()) {
     return fail(app,
                 "--com-noise and --zmp-noise are the LIPM plant's: with --plant mujoco use "
@@ -271,6 +273,29 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
   options.reactive = walk.reactive;
   options.observer = walk.observer;
   options.seed = walk.seed;
+#ifdef RSTEP_HAVE_MPC
+  // --controller mpc: the MPC as the engine's balance controller (structured solver unless
+  // --solver dense), its solves timed.
+  std::shared_ptr<mpc::MpcSolveStatistics> mpc_statistics;
+  if (controller == "mpc") {
+    if (solver != "dense" && solver != "riccati") {
+      return fail(app, "--solver = '" + solver + "': must be dense or riccati", kExitUsage);
+    }
+    const mpc::MpcSolver which =
+        solver == "dense" ? mpc::MpcSolver::kDense : mpc::MpcSolver::kRiccati;
+    mpc_statistics = std::make_shared<mpc::MpcSolveStatistics>();
+    options.balance = [which, mpc_statistics] {
+      return mpc::makeMpcBalance(which, mpc_statistics);
+    };
+    options.reactive = false;
+  }
+#else
+  if (controller == "mpc") {
+    return fail(app, "--controller = 'mpc': this build has no MPC (RSTEP_BUILD_MPC=OFF)",
+                kExitUsage);
+  }
+  (void)solver;
+#endif
   options.noise = flags.noise;
   options.torque_scale = flags.torque_scale;
   auto profile = profileFlag(flags.profile);
@@ -339,6 +364,16 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
       ex::describeFall(s, ms.fall_body).c_str(), ms.max_tilt, s.average_speed.x(),
       s.average_speed.y(), s.average_speed.z());
   for (const std::string& p : ms.pushes) std::printf("  push: %s\n", p.c_str());
+#ifdef RSTEP_HAVE_MPC
+  if (mpc_statistics) {
+    const mpc::MpcSolveStatistics& st = *mpc_statistics;
+    std::printf(
+        "  mpc (%s, every frame): %lld solves, %lld failed, mean %.0f us, median %.0f us, "
+        "p99 %.0f us, max %.0f us\n",
+        solver.c_str(), static_cast<long long>(st.solves), static_cast<long long>(st.failed),
+        1e6 * st.mean(), 1e6 * st.quantile(0.5), 1e6 * st.quantile(0.99), 1e6 * st.max_s);
+  }
+#endif
   if (options.pendulum) {
     std::printf("  pendulum: released at %.3f s, %s\n", options.pendulum->time,
                 ms.pendulum.hit_time
@@ -506,12 +541,6 @@ Command addWalkCommand(CLI::App& parent) {
           return fail(*app, "--video, --pendulum, --beam and --torque-scale need --plant mujoco",
                       kExitUsage);
         }
-        if (mujoco_plant && o->controller != "preview") {
-          return fail(*app,
-                      "--controller = '" + o->controller +
-                          "': --plant mujoco runs the preview walking engine only",
-                      kExitUsage);
-        }
 #else
         (void)delay;
         if (o->plant != "lipm") {
@@ -551,7 +580,10 @@ Command addWalkCommand(CLI::App& parent) {
         auto robot = config::loadRobotDescription(robot_file);
         if (!robot) return fail(*app, robot.error(), kExitUsage);
 
-        if (o->controller == "mpc") {
+#ifndef RSTEP_HAVE_MUJOCO
+        const bool mujoco_plant = false;
+#endif
+        if (o->controller == "mpc" && !mujoco_plant) {
 #ifdef RSTEP_HAVE_MPC
           return runMpcWalkCommand(*app, options, *robot, o->solver, o->out);
 #else
@@ -568,8 +600,10 @@ Command addWalkCommand(CLI::App& parent) {
         if (mujoco_plant) {
           MujocoFlags flags = m;
           if (o->gyro_noise) flags.noise.gyro = o->gyro_noise;
+          // The MPC on the Nao: the structured solver unless --solver names one.
+          const std::string which = solver->count() > 0 ? o->solver : "riccati";
           return runMujocoWalkCommand(*app, options, delay->count() > 0, flags, *robot, parameters,
-                                      o->out);
+                                      o->out, o->controller, which);
         }
 #endif
         auto result = ex::runLipmWalk(*robot, parameters, options);

@@ -15,6 +15,12 @@ target_compile_features(rstep_experiments PUBLIC cxx_std_20)
 target_link_libraries(rstep_experiments PUBLIC rstep::core rstep::sim)
 target_compile_options(rstep_experiments PRIVATE ${RSTEP_WARNINGS})
 target_sources(rstep_experiments PRIVATE src/trial_statistics.cpp)
+# The configuration `mpc`: the MPC as the engine's balance controller. rstep_mpc depends on the
+# core alone (mpc/ is added after this folder; the link is resolved at generation).
+if(RSTEP_BUILD_MPC AND EXISTS ${PROJECT_SOURCE_DIR}/mpc/CMakeLists.txt)
+  target_link_libraries(rstep_experiments PUBLIC rstep_mpc)
+  target_compile_definitions(rstep_experiments PRIVATE RSTEP_EXPERIMENTS_HAVE_MPC=1)
+endif()
 # Campaigns over MPI ranks (ProcessGroup): OpenMPI from Debian, through its C interface (the
 # deprecated C++ bindings are skipped).
 if(RSTEP_WITH_MPI)

@@ -1,10 +1,11 @@
 # rstep_mpc: the MPC baseline with automatic footstep placement (Herdt et al. 2010) and its dense
-# active-set QP solver and the stage-wise Riccati interior-point solver (docs/mpc.md). Depends
-# on the core (Eigen) only.
+# active-set QP solver and the stage-wise Riccati interior-point solver (docs/mpc.md), and the
+# MPC as the walking engine's balance controller (MpcBalance). Depends on the core (Eigen) only.
 add_library(rstep_mpc
   src/qp_solver.cpp
   src/herdt_mpc.cpp
   src/riccati_ipm.cpp
+  src/mpc_balance.cpp
 )
 add_library(rstep::mpc ALIAS rstep_mpc)
 target_include_directories(rstep_mpc PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

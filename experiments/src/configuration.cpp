@@ -3,15 +3,42 @@
 
 #include <algorithm>
 
+#ifdef RSTEP_EXPERIMENTS_HAVE_MPC
+#include "rstep/mpc/mpc_balance.hpp"
+#endif
+
 namespace rstep::experiments {
 
+bool haveMpc() noexcept {
+#ifdef RSTEP_EXPERIMENTS_HAVE_MPC
+  return true;
+#else
+  return false;
+#endif
+}
+
 std::vector<EngineConfiguration> knownConfigurations() {
-  return {{"reactive", true, true},
-          {"no_reactive", false, true},
-          {"no_observer", true, false},
-          {"capture_point", true, true, StepAdjustment::kCapturePoint},
-          {"authors", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kAuthors},
-          {"velocity", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kVelocity}};
+  std::vector<EngineConfiguration> known{
+      {"reactive", true, true},
+      {"no_reactive", false, true},
+      {"no_observer", true, false},
+      {"capture_point", true, true, StepAdjustment::kCapturePoint},
+      {"authors", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kAuthors},
+      {"velocity", true, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kVelocity}};
+  if (haveMpc()) {
+    known.push_back(
+        {"mpc", false, true, StepAdjustment::kAlgorithm1, FeedbackStructure::kPaper, true});
+  }
+  return known;
+}
+
+BalanceFactory balanceFactory(const EngineConfiguration& configuration) {
+#ifdef RSTEP_EXPERIMENTS_HAVE_MPC
+  if (configuration.mpc) return [] { return mpc::makeMpcBalance(mpc::MpcSolver::kRiccati); };
+#else
+  (void)configuration;
+#endif
+  return {};
 }
 
 EngineParameters configured(const EngineParameters& parameters,
@@ -41,6 +68,10 @@ Expected<std::vector<EngineConfiguration>> parseConfigurations(const std::string
   for (const std::string& item : items) {
     const auto found = std::find_if(known.begin(), known.end(),
                                     [&](const EngineConfiguration& c) { return c.name == item; });
+    if (found == known.end() && item == "mpc") {
+      return Error{flag, "'" + list + "'",
+                   "'mpc' needs the MPC, which this build does not have (RSTEP_BUILD_MPC=OFF)"};
+    }
     if (found == known.end()) {
       return Error{flag, "'" + list + "'",
                    "'" + item + "' is not a configuration: each name must be one of " + names};

@@ -108,6 +108,7 @@ EnvelopePlant lipmEnvelopePlant(const RobotDescription& description,
       push.value = w.force();
       options.pushes.push_back(push);
     }
+    options.balance = balanceFactory(w.configuration);
     auto walked = runLipmWalk(description, configured(parameters, w.configuration), options);
     if (!walked) return walked.error();
     EnvelopeWalkOutcome outcome;

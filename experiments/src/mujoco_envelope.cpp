@@ -29,6 +29,7 @@ EnvelopePlant mujocoEnvelopePlant(const RobotDescription& description,
       push.force_world << w.force(), 0.0;
       options.pushes.push_back(push);
     }
+    options.balance = balanceFactory(w.configuration);
     auto walked = runMujocoWalk(description, configured(parameters, w.configuration), options);
     if (!walked) return walked.error();
     EnvelopeWalkOutcome outcome;

@@ -142,7 +142,8 @@ Expected<MujocoWalkResult> runMujocoWalk(const RobotDescription& description,
   const EngineParameters parameters = walkParameters(parameters_in, options);
   auto so = simulationOptions(options);
   if (!so) return so.error();
-  auto engine = WalkingEngine::create(description, parameters);
+  auto engine =
+      WalkingEngine::create(description, parameters, options.balance ? options.balance() : nullptr);
   if (!engine) return engine.error();
 
   auto created = [&] {

@@ -67,7 +67,8 @@ Expected<WalkResult> runLipmWalk(const RobotDescription& description,
   parameters.modifier.enabled = parameters.modifier.enabled && options.reactive;
   parameters.observer_feedback = parameters.observer_feedback && options.observer;
   parameters.sensors.delay_frames = options.delay_frames;
-  auto engine = WalkingEngine::create(description, parameters);
+  auto engine =
+      WalkingEngine::create(description, parameters, options.balance ? options.balance() : nullptr);
   if (!engine) return engine.error();
 
   sim::LipmPlantParameters plant = sim::plantFor(parameters, description);

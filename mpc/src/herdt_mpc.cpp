@@ -212,7 +212,8 @@ HerdtMpc::HerdtMpc(const MpcParameters& parameters)
   reset();
 }
 
-void HerdtMpc::reset() noexcept {
+void HerdtMpc::reset(bool first_support_left) noexcept {
+  first_left_ = first_support_left;
   phase_ = 0;
   started_ = false;
   known_.fill(false);
@@ -223,7 +224,7 @@ void HerdtMpc::reset() noexcept {
   initial_left_ = {0.0, p_.lateral_distance};
   initial_right_ = {0.0, -p_.lateral_distance};
   feet_[0] = 0.5 * (initial_left_ + initial_right_);
-  feet_[1] = initial_left_;
+  feet_[1] = first_left_ ? initial_left_ : initial_right_;
   known_[0] = known_[1] = true;
   planned_[0] = planned_[1] = true;
   has_plan_ = false;
@@ -231,6 +232,14 @@ void HerdtMpc::reset() noexcept {
   plan_u_y_.setZero();
   active_key_count_ = 0;
   last_n_ = last_me_ = last_mi_ = -1;
+}
+
+void HerdtMpc::setLandedFoot(int phase, const Eigen::Vector2d& ankle, double yaw) noexcept {
+  if (phase < 1 || phase > phase_ + 1 || !ankle.allFinite() || !std::isfinite(yaw)) return;
+  feet_[slot(phase)] = ankle;
+  yaw_[slot(phase)] = yaw;
+  known_[slot(phase)] = true;
+  planned_[slot(phase)] = true;
 }
 
 int HerdtMpc::phaseAt(double time) const noexcept {

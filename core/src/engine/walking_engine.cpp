@@ -114,6 +114,9 @@ struct WalkingEngine::Impl {
   SwingTrajectory swing;
   OrientationController orientation;
   SensorProcessor sensors;
+  std::unique_ptr<BalanceController> balance;  // external: CoM and steps instead of control
+  bool balance_active = false;                 // it commanded the last frame
+  BalanceOutput balance_out;
 
   // Per-frame state (all fixed size).
   std::int64_t frame = 0;
@@ -173,10 +176,14 @@ struct WalkingEngine::Impl {
   void holdFallen() noexcept;  ///< after the fall guard tripped: the last command stands
   void planFrame(const WalkRequest& request, FrameScratch& s) noexcept;     ///< steps, p_ref
   void measure(const SensorFrame& sensor_frame, FrameScratch& s) noexcept;  ///< y of eq. (8)
-  void control(FrameScratch& s) noexcept;    ///< eq. (5), (8), Algorithm 1 or the engine's rule
-  void placeFeet(FrameScratch& s) noexcept;  ///< stance of k + 1, swing foot
-  void holdZmp(FrameScratch& s) noexcept;    ///< ZMP hold, anti-windup, corrections recorded
-  void orient(FrameScratch& s) noexcept;     ///< section V-C, sole poses, target CoM
+  void control(FrameScratch& s) noexcept;  ///< eq. (5), (8), Algorithm 1 or the engine's rule
+  /// The external balance controller's frame; false when it is not active (control runs).
+  bool externalControl(FrameScratch& s) noexcept;
+  /// The preview controller from the observer's estimate at frame k, its buffer refilled.
+  void restartPreview(std::int64_t k) noexcept;
+  void placeFeet(FrameScratch& s) noexcept;        ///< stance of k + 1, swing foot
+  void holdZmp(FrameScratch& s) noexcept;          ///< ZMP hold, anti-windup, corrections recorded
+  void orient(FrameScratch& s) noexcept;           ///< section V-C, sole poses, target CoM
   void guardFall(const FrameScratch& s) noexcept;  ///< the fall guard
   void solveJoints(FrameScratch& s) noexcept;      ///< section V-D and the IK
   void publish(const FrameScratch& s) noexcept;    ///< next frame's context, the signals
@@ -223,7 +230,8 @@ WalkingEngine::WalkingEngine(WalkingEngine&&) noexcept = default;
 WalkingEngine& WalkingEngine::operator=(WalkingEngine&&) noexcept = default;
 
 std::optional<Error> WalkingEngine::initialize(const RobotDescription& description,
-                                               const EngineParameters& parameters_in) {
+                                               const EngineParameters& parameters_in,
+                                               std::unique_ptr<BalanceController> balance) {
   impl_.reset();
   EngineParameters parameters = parameters_in;
   // The sole outline is the robot's (one source of truth): the plan and the ZMP use it.
@@ -249,17 +257,22 @@ std::optional<Error> WalkingEngine::initialize(const RobotDescription& descripti
   if (!orientation) return orientation.error();
   auto sensors = SensorProcessor::create(parameters.sensors, description.feet);
   if (!sensors) return sensors.error();
+  if (balance) {
+    if (auto e = balance->initialize(parameters)) return e;
+  }
   impl_ = std::make_unique<Impl>(parameters, std::move(*kinematics), std::move(*plan),
                                  std::move(*zmp), std::move(*controller), std::move(*swing),
                                  std::move(*orientation), std::move(*sensors));
+  impl_->balance = std::move(balance);
   reset();
   return std::nullopt;
 }
 
 Expected<WalkingEngine> WalkingEngine::create(const RobotDescription& description,
-                                              const EngineParameters& parameters) {
+                                              const EngineParameters& parameters,
+                                              std::unique_ptr<BalanceController> balance) {
   WalkingEngine engine;
-  if (auto e = engine.initialize(description, parameters)) return *e;
+  if (auto e = engine.initialize(description, parameters, std::move(balance))) return *e;
   return engine;
 }
 
@@ -325,6 +338,8 @@ void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
   orientation.reset();
   sensors.reset();
   controller.modifier().setEnabled(algorithm1());
+  balance_active = false;
+  if (balance) balance->reset();
 
   plan.reset(centre, 0);
   WalkRequest stand;
@@ -758,9 +773,85 @@ void WalkingEngine::Impl::measure(const SensorFrame& sensor_frame, FrameScratch&
   }
 }
 
+void WalkingEngine::Impl::restartPreview(std::int64_t k) noexcept {
+  // The state the external controller left, v = 0, p_ref[k+1..k+N] regenerated from the plan.
+  controller.reset(controller.axis(0).observedState(), controller.axis(1).observedState(), k);
+  next_reference_frame = k + 1;
+  while (next_reference_frame <= k + parameters.preview.preview) {
+    const Eigen::Vector2d r = zmp.referenceAt(plan, next_reference_frame);
+    if (!controller.pushReference(r.x(), r.y())) break;
+    ++next_reference_frame;
+  }
+}
+
+bool WalkingEngine::Impl::externalControl(FrameScratch& s) noexcept {
+  // The observer's correction e of this frame as in eq. (8); the balance controller plans from
+  // the corrected estimate, its next state is the command and the observer's prediction; its
+  // landings move the plan's steps (clamped to the plan's limits).
+  const std::array<AxisMeasurement, 2>* y = s.use_measurement ? &s.measurement : nullptr;
+  const std::array<Eigen::Vector3d, 2> e = innovationCorrections(y, true, true);
+  BalanceInput in;
+  in.frame = s.k;
+  in.commanded_speed = plan.commandedSpeed();
+  in.plan = &plan;
+  for (int axis = 0; axis < 2; ++axis) {
+    in.state[static_cast<std::size_t>(axis)] =
+        controller.axis(axis).observedState() + e[static_cast<std::size_t>(axis)];
+  }
+  balance_out.active = false;
+  balance_out.target_count = 0;
+  balance_out.solved = true;
+  balance->step(in, balance_out);
+  if (!balance_out.active) {
+    if (balance_active) restartPreview(s.k);
+    balance_active = false;
+    return false;
+  }
+  balance_active = true;
+  signals.flags |= kEngineExternalBalance;
+  if (!balance_out.solved) signals.flags |= kEngineBalanceFailed;
+  const double dt = parameters.preview.dt;
+  controller_frame.status = kFrameOk;
+  controller_frame.decision = Decision{};
+  for (int axis = 0; axis < 2; ++axis) {
+    const auto a = static_cast<std::size_t>(axis);
+    AxisFrame& f = controller_frame.axes[a];
+    f.frame = s.k;
+    f.observed = controller.axis(axis).observedState();
+    f.error = e[a];
+    f.next = balance_out.next[a];
+    f.u = (f.next(2) - in.state[a](2)) / dt;
+    f.reference_zmp = f.next(2);
+    f.integrated_error = 0;
+    controller.axis(axis).setObservedState(f.next);
+  }
+  signals.modification_count = 0;
+  last_amount.setZero();
+  const int count = std::min(balance_out.target_count, BalanceOutput::kMaxTargets);
+  for (int t = 0; t < count; ++t) {
+    const StepTarget& target = balance_out.targets[static_cast<std::size_t>(t)];
+    const int i = plan.indexOf(target.step_id);
+    if (i <= 0 || !target.position.allFinite()) continue;
+    for (int axis = 0; axis < 2; ++axis) {
+      const Pose2& now = plan.step(i).support_world;  // after the moves of earlier targets
+      const double amount = target.position(axis) - (axis == 0 ? now.x : now.y);
+      if (std::abs(amount) <= 1e-9) continue;
+      const ModificationResult r = plan.applyModification(target.step_id, axis, amount);
+      if (!r.applied) {
+        signals.flags |= kEngineModificationRefused;
+        continue;
+      }
+      if (r.amount != amount) signals.flags |= kEngineModificationClamped;
+      if (r.amount != 0) countModified(target.step_id, axis, r.amount);
+    }
+  }
+  return true;
+}
+
 void WalkingEngine::Impl::control(FrameScratch& s) noexcept {
   // Algorithm 1's inputs with vetoes, then eq. (5) and (8) on both axes, then the
   // modifications: Algorithm 1's inside the controller, or the engine's own rule.
+  if (balance && externalControl(s)) return;
   const EngineParameters& p = parameters;
   const int count = plan.plannedSteps(planned, last_amount);
   const std::array<AxisMeasurement, 2>* y = s.use_measurement ? &s.measurement : nullptr;

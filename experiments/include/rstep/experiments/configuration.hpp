@@ -2,6 +2,8 @@
 // and off, the observer off), by the names the command line and the outputs use.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -9,6 +11,10 @@
 #include "rstep/core/engine/walking_engine.hpp"
 
 namespace rstep::experiments {
+
+/// Makes the engine's external balance controller for one walk (balance_controller.hpp);
+/// empty: the engine's own preview controller.
+using BalanceFactory = std::function<std::unique_ptr<BalanceController>()>;
 
 /// One compared configuration of the engine.
 struct EngineConfiguration {
@@ -19,11 +25,21 @@ struct EngineConfiguration {
   StepAdjustment adjustment = StepAdjustment::kAlgorithm1;
   /// Which measurement corrects the observer and which moves steps (engine.feedback).
   FeedbackStructure feedback = FeedbackStructure::kPaper;
+  /// The MPC (Herdt et al., structured solver at 100 Hz) decides the CoM and the steps as the
+  /// engine's balance controller, on the engine's sensors and observer (mpc::MpcBalance).
+  bool mpc = false;
 };
+
+/// Whether this build has the MPC (RSTEP_BUILD_MPC): the configuration `mpc` needs it.
+bool haveMpc() noexcept;
+
+/// The balance controller of a configuration: the MPC's for `mpc`, empty for the others.
+BalanceFactory balanceFactory(const EngineConfiguration& configuration);
 
 /// Every configuration there is: reactive (the paper's engine), no_reactive (reactive stepping
 /// off), no_observer (reactive stepping on, the observer open loop), capture_point (the
-/// capture-point step adjustment instead of Algorithm 1).
+/// capture-point step adjustment instead of Algorithm 1), and with the MPC in the build mpc
+/// (the MPC as the engine's balance controller, reactive stepping off).
 std::vector<EngineConfiguration> knownConfigurations();
 
 /// The engine parameters of a configuration: reactive stepping and the observer switched off

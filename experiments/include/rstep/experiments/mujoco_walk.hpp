@@ -64,6 +64,7 @@ struct MujocoWalkOptions {
   mujoco::VideoOptions video_options;
   double after_fall = 1.0;  ///< the run goes on this long after a fall [s], [0, 60]
   bool log = true;          ///< keep the per-frame rows (false: the summary only)
+  BalanceFactory balance;   ///< the engine's external balance controller; empty: none
 };
 
 /// Refuses options outside their ranges, naming the command-line flag ("--duration",

@@ -14,6 +14,7 @@
 #include "rstep/core/common/expected.hpp"
 #include "rstep/core/engine/walking_engine.hpp"
 #include "rstep/core/robot/robot_description.hpp"
+#include "rstep/experiments/configuration.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/sim/lipm_plant.hpp"
 
@@ -36,6 +37,7 @@ struct WalkOptions {
   int delay_frames = 0;  ///< plant sensor delay, compensated by the engine (sensors.delay_frames)
   double after_fall = 1.0;  ///< the run goes on this long after a fall [s], [0, 60]
   bool log = true;          ///< keep the per-frame rows (false: the summary and footsteps only)
+  BalanceFactory balance;   ///< the engine's external balance controller; empty: none
 };
 
 /// Refuses options outside their ranges (names "--duration", "--push[i]", ...).

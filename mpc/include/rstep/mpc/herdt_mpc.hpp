@@ -171,7 +171,14 @@ class HerdtMpc {
 
   /// Standing: feet at (0, +-lateral_distance) in the world, time 0, the initial double
   /// support, no warm start.
-  void reset() noexcept;
+  void reset() noexcept { reset(true); }
+  /// The same with the first support foot (phase 1) chosen: the left one or the right one (a
+  /// walking engine whose first step is the left foot's).
+  void reset(bool first_support_left) noexcept;
+  /// Where the support foot of step `phase` (>= 1, not after the current step's next one)
+  /// really stands [m, world] and its yaw [rad]: known from now on (not optimised). For a plant
+  /// whose feet land within their own limits rather than exactly where the MPC planned them.
+  void setLandedFoot(int phase, const Eigen::Vector2d& ankle, double yaw) noexcept;
 
   /// Solves the MPC at `time` [s since reset, non-decreasing] for the CoM states (x and y
   /// axes, world frame, each (c, c', c'')), the reference CoM velocity [m/s] in the heading
@@ -214,7 +221,7 @@ class HerdtMpc {
   static constexpr int kMaxFeet = 8;
   static constexpr int kMaxPhases = kMaxFeet + 2;
   explicit HerdtMpc(const MpcParameters& parameters);
-  [[nodiscard]] bool isLeft(int phase) const noexcept { return phase % 2 == 1; }
+  [[nodiscard]] bool isLeft(int phase) const noexcept { return (phase % 2 == 1) == first_left_; }
   [[nodiscard]] Rectangle footRectangle(int phase, const Eigen::Vector2d& ankle) const noexcept;
   [[nodiscard]] int variableOf(int phase) const noexcept;
   [[nodiscard]] Eigen::Vector2d reachCentre(int phase) const noexcept;
@@ -245,6 +252,7 @@ class HerdtMpc {
   std::array<double, 64> yaw_{};            // [rad], by phase % 64 (M7)
   double heading_ = 0;                      // reference heading at heading_time_ [rad]
   double heading_time_ = 0;
+  bool first_left_ = true;          // phase 1's support is the left foot
   double yaw_rate_ = 0;             // the last request [rad/s]
   std::array<bool, 64> known_{};    // landed, initial or frozen: not optimised any more
   std::array<bool, 64> planned_{};  // a solve has placed it

@@ -21,8 +21,13 @@
 //               first, shared HipYawPitch), arms that counter the legs, head still.
 //   publish     what the next frame's sensors are compared with; the signals.
 //
+// With an external balance controller (balance_controller.hpp) active, control asks it for the
+// CoM of k + 1 and the next landings instead (the observer's correction of this frame still
+// runs; the preview controller takes over again, from the estimate, when it is not active).
+//
 // Real time: initialize() allocates everything and computes the gains; step(), reset() and the
-// accessors never allocate, never throw, do no I/O and take bounded time (O(N) per frame).
+// accessors never allocate, never throw, do no I/O and take bounded time (O(N) per frame); an
+// external balance controller's step() is part of the frame and must do the same.
 // No static state: engines are independent.
 #pragma once
 
@@ -36,6 +41,7 @@
 #include "rstep/core/common/side.hpp"
 #include "rstep/core/control/preview_controller.hpp"
 #include "rstep/core/control/step_modifier.hpp"
+#include "rstep/core/engine/balance_controller.hpp"
 #include "rstep/core/engine/orientation_controller.hpp"
 #include "rstep/core/estimation/sensor_processing.hpp"
 #include "rstep/core/planning/pattern_generator.hpp"
@@ -283,6 +289,11 @@ enum EngineFlag : std::uint32_t {
   /// The fall guard tripped (this frame or earlier, EngineSignals::fall): the last command is
   /// held, the request ignored, until reset().
   kEngineFallen = 1u << 8,
+  /// The external balance controller (WalkingEngine::initialize) commanded this frame's CoM and
+  /// steps instead of the preview controller.
+  kEngineExternalBalance = 1u << 9,
+  /// The external balance controller's optimisation failed this frame: its last plan is used.
+  kEngineBalanceFailed = 1u << 10,
 };
 
 /// One applied modification, as the plan carried it out.
@@ -357,11 +368,16 @@ class WalkingEngine {
 
   /// Checks the description and the parameters, computes the gains, allocates every buffer and
   /// stands at the world origin (reset()). On error the engine is left uninitialized.
+  /// `balance`: an external balance controller (balance_controller.hpp) that, whenever it is
+  /// active, decides the CoM and the next landings instead of the preview controller and
+  /// Algorithm 1; null: the preview controller always. Its initialize() runs here.
   std::optional<Error> initialize(const RobotDescription& description,
-                                  const EngineParameters& parameters);
+                                  const EngineParameters& parameters,
+                                  std::unique_ptr<BalanceController> balance = nullptr);
   /// The same as a factory.
   static Expected<WalkingEngine> create(const RobotDescription& description,
-                                        const EngineParameters& parameters);
+                                        const EngineParameters& parameters,
+                                        std::unique_ptr<BalanceController> balance = nullptr);
 
   /// Back to standing, feet at centre +- lateral_distance, CoM above the centre at rest,
   /// frame 0, no modification, every filter and history cleared.
