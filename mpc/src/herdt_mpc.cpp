@@ -218,6 +218,7 @@ void HerdtMpc::reset(bool first_support_left) noexcept {
   started_ = false;
   known_.fill(false);
   planned_.fill(false);
+  yaw_given_.fill(false);
   feet_.fill(Eigen::Vector2d::Zero());  // the ring's unknown entries are never read but copied
   yaw_.fill(0.0);
   heading_ = heading_time_ = yaw_rate_ = 0;
@@ -240,6 +241,12 @@ void HerdtMpc::setLandedFoot(int phase, const Eigen::Vector2d& ankle, double yaw
   yaw_[slot(phase)] = yaw;
   known_[slot(phase)] = true;
   planned_[slot(phase)] = true;
+}
+
+void HerdtMpc::setPlannedYaw(int phase, double yaw) noexcept {
+  if (phase <= phase_ || phase >= phase_ + kRing / 2 || !std::isfinite(yaw)) return;
+  yaw_[slot(phase)] = yaw;
+  yaw_given_[slot(phase)] = true;
 }
 
 int HerdtMpc::phaseAt(double time) const noexcept {
@@ -331,7 +338,7 @@ double HerdtMpc::reachShift(int phase) const noexcept {
 // heading + yaw_rate (landing - time), at most max_step_yaw from the foot before it.
 void HerdtMpc::planYaws(int first, double time) noexcept {
   for (int ph = first; ph <= phase_ + kMaxFeet + 1; ++ph) {
-    if (known_[slot(ph)]) continue;
+    if (known_[slot(ph)] || yaw_given_[slot(ph)]) continue;
     const double before = yaw_[slot(ph - 1)];
     const double heading = heading_ + yaw_rate_ * (ph * p_.step_period - time);
     yaw_[slot(ph)] = std::clamp(heading, before - p_.max_step_yaw, before + p_.max_step_yaw);
@@ -621,6 +628,7 @@ MpcSolveInfo HerdtMpc::solve(double time, const Eigen::Vector3d& state_x,
     known_[slot(phase_)] = true;  // landed where it was last planned (frozen before)
     known_[slot(phase_ + kRing / 2)] = false;
     planned_[slot(phase_ + kRing / 2)] = false;
+    yaw_given_[slot(phase_ + kRing / 2)] = false;
   }
   started_ = true;
   // Freeze the next foot when it lands within freeze_samples samples.

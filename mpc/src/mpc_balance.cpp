@@ -139,6 +139,12 @@ void MpcBalance::step(const BalanceInput& in, BalanceOutput& out) noexcept {
       mpc_->setLandedFoot(phase, toMpc(f.support_world.position()), f.support_world.yaw - yaw_);
     }
   }
+  // The yaws of the plan's next landings (the MPC's soles and reach turn with them).
+  for (int i = std::max(current, 0); i < plan.stepCount(); ++i) {
+    const Footstep& f = plan.step(i);
+    if (f.kind != Kind::kStep || !f.landing || f.begin_frame <= in.frame) continue;
+    mpc_->setPlannedYaw(phaseOf(f.begin_frame), f.support_world.yaw - yaw_);
+  }
   // The estimate in the MPC's frame: (c, c', c'') with c'' = g/h (c - p) (M2).
   const Eigen::Vector2d c = toMpc({in.state[0](0), in.state[1](0)});
   const Eigen::Vector2d v = rotated(-yaw_, {in.state[0](1), in.state[1](1)});

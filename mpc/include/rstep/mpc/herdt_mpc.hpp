@@ -179,6 +179,10 @@ class HerdtMpc {
   /// really stands [m, world] and its yaw [rad]: known from now on (not optimised). For a plant
   /// whose feet land within their own limits rather than exactly where the MPC planned them.
   void setLandedFoot(int phase, const Eigen::Vector2d& ankle, double yaw) noexcept;
+  /// The yaw [rad, world] that the foot of a future step `phase` (> the current step, within
+  /// the ring) will have, decided by the caller (a walking engine's own plan) instead of M7's
+  /// rule; kept until that step is over.
+  void setPlannedYaw(int phase, double yaw) noexcept;
 
   /// Solves the MPC at `time` [s since reset, non-decreasing] for the CoM states (x and y
   /// axes, world frame, each (c, c', c'')), the reference CoM velocity [m/s] in the heading
@@ -252,10 +256,11 @@ class HerdtMpc {
   std::array<double, 64> yaw_{};            // [rad], by phase % 64 (M7)
   double heading_ = 0;                      // reference heading at heading_time_ [rad]
   double heading_time_ = 0;
-  bool first_left_ = true;          // phase 1's support is the left foot
-  double yaw_rate_ = 0;             // the last request [rad/s]
-  std::array<bool, 64> known_{};    // landed, initial or frozen: not optimised any more
-  std::array<bool, 64> planned_{};  // a solve has placed it
+  bool first_left_ = true;            // phase 1's support is the left foot
+  double yaw_rate_ = 0;               // the last request [rad/s]
+  std::array<bool, 64> known_{};      // landed, initial or frozen: not optimised any more
+  std::array<bool, 64> planned_{};    // a solve has placed it
+  std::array<bool, 64> yaw_given_{};  // setPlannedYaw: yaw_ is the caller's
   Eigen::Vector2d initial_left_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d initial_right_ = Eigen::Vector2d::Zero();
 
