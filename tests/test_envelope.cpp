@@ -118,13 +118,29 @@ TEST(EnvelopeOptions, ConfigurationsAreParsedByName) {
   EXPECT_EQ(ex::configured(rstep::EngineParameters{}, (*capture)[0]).step_adjustment,
             rstep::StepAdjustment::kCapturePoint);
   EXPECT_FALSE(ex::configured(rstep::EngineParameters{}, (*capture)[1]).modifier.enabled);
-  for (const char* bad : {"", "reactive,mpc", "reactive,reactive", "reactive,"}) {
+  for (const char* bad : {"", "reactive,mcp", "reactive,reactive", "reactive,"}) {
     auto e = ex::parseConfigurations(bad, "--configurations");
     ASSERT_FALSE(e) << bad;
     EXPECT_EQ(e.error().parameter, "--configurations") << bad;
   }
-  EXPECT_NE(ex::parseConfigurations("mpc", "--configurations").error().allowed.find("no_observer"),
+  EXPECT_NE(ex::parseConfigurations("mcp", "--configurations").error().allowed.find("no_observer"),
             std::string::npos);
+}
+
+TEST(EnvelopeOptions, MpcIsAConfigurationOnlyWhenTheBuildHasTheMpc) {
+  auto parsed = ex::parseConfigurations("mpc,no_reactive", "--configurations");
+#ifdef RSTEP_HAVE_MPC
+  ASSERT_TRUE(parsed) << parsed.error().message();
+  EXPECT_TRUE((*parsed)[0].mpc);
+  EXPECT_FALSE((*parsed)[0].reactive);
+  EXPECT_TRUE(ex::balanceFactory((*parsed)[0]));
+  EXPECT_FALSE(ex::balanceFactory((*parsed)[1]));
+  EXPECT_TRUE(ex::haveMpc());
+#else
+  ASSERT_FALSE(parsed);
+  EXPECT_EQ(parsed.error().parameter, "--configurations");
+  EXPECT_NE(parsed.error().allowed.find("RSTEP_BUILD_MPC=OFF"), std::string::npos);
+#endif
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -331,6 +347,30 @@ TEST(CliEnvelope, AThresholdIsSurvivedAndTwoStepsMoreFallTheRobotInRstepWalk) {
   EXPECT_GE(rechecked, 7);
   EXPECT_NE(r.err.find("items"), std::string::npos);  // the progress
 }
+
+#ifdef RSTEP_HAVE_MPC
+TEST(CliEnvelope, TheMpcIsMeasuredOnATinyGridOfTheLipmRobot) {
+  const TempDir dir;
+  const Outcome r = rstep(
+      "experiment envelope --plant lipm --directions 2 --phases 1 --resolution 0.5 "
+      "--configurations mpc,no_reactive --out " +
+          quote((dir / "env").string()),
+      kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> csv = lines(readFile(dir / "env" / "envelope.csv"));
+  ASSERT_EQ(csv.size(), 1u + 4u);
+  int mpc_cells = 0;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    auto cell = csvRow(csv[0], csv[i]);
+    if (cell["configuration"] != "mpc") continue;
+    ++mpc_cells;
+    // The MPC survives a push on the LIPM robot from either direction (0.5 N s grid).
+    EXPECT_GE(std::stod(cell["threshold_ns"]), 0.5) << csv[i];
+  }
+  EXPECT_EQ(mpc_cells, 2);
+  EXPECT_NE(readFile(dir / "env" / "envelope.md").find("mpc median"), std::string::npos);
+}
+#endif
 
 TEST(CliEnvelope, OneJobAndThreeJobsWriteTheSameFilesOnTheLipmRobot) {
   const TempDir dir;

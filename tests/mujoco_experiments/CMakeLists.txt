@@ -11,3 +11,10 @@ rstep_test(test_mujoco_experiments
 )
 target_link_libraries(test_mujoco_experiments PRIVATE rstep::mujoco_experiments rstep::config)
 target_compile_definitions(test_mujoco_experiments PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The MPC as the engine's balance controller on the MuJoCo Nao.
+if(TARGET rstep_mpc)
+  rstep_test(test_mujoco_mpc test_mujoco_mpc.cpp)
+  target_link_libraries(test_mujoco_mpc PRIVATE rstep::mujoco_experiments rstep::mpc rstep::config)
+  target_compile_definitions(test_mujoco_mpc PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
