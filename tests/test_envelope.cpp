@@ -303,13 +303,18 @@ std::map<std::string, std::string> csvRow(const std::string& header, const std::
   return out;
 }
 
+/// `rstep experiment envelope --plant lipm ARGUMENTS --out DIR/env`.
+Outcome lipmEnvelope(const TempDir& dir, const std::string& arguments) {
+  return rstep(
+      "experiment envelope --plant lipm " + arguments + " --out " + quote((dir / "env").string()),
+      kNoGnuplot);
+}
+
 TEST(CliEnvelope, AThresholdIsSurvivedAndTwoStepsMoreFallTheRobotInRstepWalk) {
   const TempDir dir;
-  const Outcome r = rstep(
-      "experiment envelope --plant lipm --directions 2 --phases 2 --resolution 0.1 "
-      "--configurations reactive,no_reactive --jobs 2 --out " +
-          quote((dir / "env").string()),
-      kNoGnuplot);
+  const Outcome r = lipmEnvelope(dir,
+                                 "--directions 2 --phases 2 --resolution 0.1 "
+                                 "--configurations reactive,no_reactive --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* file : {"envelope.csv", "envelope.json", "envelope.md", "polar.gp",
                            "heatmap_reactive.gp", "heatmap_no_reactive.gp"}) {
@@ -351,11 +356,8 @@ TEST(CliEnvelope, AThresholdIsSurvivedAndTwoStepsMoreFallTheRobotInRstepWalk) {
 #ifdef RSTEP_HAVE_MPC
 TEST(CliEnvelope, TheMpcIsMeasuredOnATinyGridOfTheLipmRobot) {
   const TempDir dir;
-  const Outcome r = rstep(
-      "experiment envelope --plant lipm --directions 2 --phases 1 --resolution 0.5 "
-      "--configurations mpc,no_reactive --out " +
-          quote((dir / "env").string()),
-      kNoGnuplot);
+  const Outcome r = lipmEnvelope(
+      dir, "--directions 2 --phases 1 --resolution 0.5 --configurations mpc,no_reactive");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> csv = lines(readFile(dir / "env" / "envelope.csv"));
   ASSERT_EQ(csv.size(), 1u + 4u);
