@@ -468,7 +468,7 @@ Command addWalkCommand(CLI::App& parent) {
   CLI::Option* solver =
       app->add_option("--solver", o->solver,
                       "with --controller mpc: its QP solver, dense (active set) or riccati "
-                      "(structured interior point)")
+                      "(structured interior point); --plant mujoco: riccati unless given")
           ->capture_default_str();
   app->add_option("--speed", o->speed, "request vx,vy,vtheta (m/s, m/s, rad/s), robot frame")
       ->capture_default_str()

@@ -478,6 +478,20 @@ TEST(CliWalkMujoco, WritesLogSummaryAndPlots) {
   EXPECT_TRUE(fs::exists(out / "x.gp"));
 }
 
+#ifdef RSTEP_HAVE_MPC
+TEST(CliWalkMujoco, TheMpcWalksAsTheEnginesBalanceControllerAndReportsItsSolves) {
+  TempDir dir;
+  const fs::path out = dir.path() / "walk";
+  const Outcome r =
+      rstep("walk --plant mujoco --controller mpc --duration 3 --out " + quote(out), kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("no fall"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mpc (riccati, every frame): "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" 0 failed"), std::string::npos) << r.out;
+  EXPECT_NE(readFile(out / "summary.json").find("\"plant\": \"mujoco\""), std::string::npos);
+}
+#endif
+
 TEST(CliWalkMujoco, BadArgumentsExitTwoAndWriteNothing) {
   TempDir dir;
   const fs::path out = dir.path() / "walk";
@@ -490,7 +504,7 @@ TEST(CliWalkMujoco, BadArgumentsExitTwoAndWriteNothing) {
       {"--plant mujoco --push 1:5000,0", "--push"},
       {"--plant mujoco --fsr-noise 9", "--fsr-noise = 9"},
       {"--plant mujoco --com-noise 0.01", "--com-noise"},
-      {"--plant mujoco --controller mpc", "--controller"},
+      {"--plant mujoco --controller mpc --solver qpoases", "--solver = 'qpoases'"},
       {"--plant mujoco --config /nonexistent.yaml", "nonexistent"},
       {"--plant mujoco --torque-scale 20", "mujoco.torque_scale = 20"},
       {"--torque-scale 2", "--plant mujoco"},
