@@ -101,7 +101,7 @@ void MpcBalance::step(const BalanceInput& in, BalanceOutput& out) noexcept {
     // The walk's first entry fixes the MPC's time origin, frame and first support foot.
     for (int i = 0; i < plan.stepCount(); ++i) {
       const Footstep& f = plan.step(i);
-      if (f.kind != Kind::kStart) continue;
+      if (f.kind != Kind::kStart || f.end_frame <= in.frame) continue;  // a walk yet to come
       first_landing_ = f.end_frame;
       origin_ = first_landing_ - 2 * step_frames_;
       centre_ = 0.5 * (f.support_world.position() + f.other_world.position());
