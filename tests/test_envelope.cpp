@@ -402,7 +402,7 @@ TEST(CliEnvelope, BadArgumentsExitTwoNamingTheFlag) {
            {"--resolution 10", "--resolution"},
            {"--impulse-max 0", "--impulse-max"},
            {"--impulse-max -1 --resolution 0.1", "--impulse-max"},
-           {"--configurations reactive,mpc", "--configurations"},
+           {"--configurations reactive,mcp", "--configurations"},
            {"--plant moon", "--plant"},
            {"--speed 1,2", "--speed"},
            {"--jobs 0", "--jobs"}}) {
