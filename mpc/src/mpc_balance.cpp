@@ -42,6 +42,9 @@ MpcParameters defaultMpcBalanceParameters() {
   p.solver = MpcSolver::kRiccati;
   p.sampling_period = 0.01;
   p.horizon = 100;
+  // The ZMP centred in the soles as much as the velocity is tracked: with Herdt's 1e-6 the ZMP
+  // rides the soles' margins and the MuJoCo Nao falls within 10 s of turning (docs/mpc.md).
+  p.beta = 1.0;
   return p;
 }
 

@@ -153,7 +153,7 @@ TEST(MpcBalance, StepsFurtherAfterAPushFromBehind) {
     double best = 0;
     for (std::size_t i = 1; i < r.footsteps.size(); ++i) {
       const Footstep& b = r.footsteps[i];
-      if (!b.landing || b.begin_frame * 0.01 < after) continue;
+      if (!b.landing || static_cast<double>(b.begin_frame) * 0.01 < after) continue;
       best = std::max(best, b.support_world.x - r.footsteps[i - 1].support_world.x);
     }
     return best;

@@ -26,7 +26,7 @@
 namespace rstep::mpc {
 
 /// The MPC's defaults on the engine: the structured solver on a 1 s horizon sampled at the
-/// engine's 10 ms (100 samples), re-solved every frame.
+/// engine's 10 ms (100 samples), re-solved every frame, the ZMP centring weight beta = 1.
 MpcParameters defaultMpcBalanceParameters();
 
 /// The wall time of the solves of a walk (steady clock), by a fixed histogram (no allocation
