@@ -543,6 +543,7 @@ Command addWalkCommand(CLI::App& parent) {
         }
 #else
         (void)delay;
+        const bool mujoco_plant = false;
         if (o->plant != "lipm") {
           return fail(*app,
                       "--plant = '" + o->plant + "': must be lipm (the MuJoCo plant is " +
@@ -580,9 +581,6 @@ Command addWalkCommand(CLI::App& parent) {
         auto robot = config::loadRobotDescription(robot_file);
         if (!robot) return fail(*app, robot.error(), kExitUsage);
 
-#ifndef RSTEP_HAVE_MUJOCO
-        const bool mujoco_plant = false;
-#endif
         if (o->controller == "mpc" && !mujoco_plant) {
 #ifdef RSTEP_HAVE_MPC
           return runMpcWalkCommand(*app, options, *robot, o->solver, o->out);
