@@ -1,10 +1,13 @@
 // The MPC as the walking engine's balance controller on the MuJoCo Nao (the engine's sensors and
-// observer, data/engine/mujoco.yaml): it walks forward for 20 s, solving every frame, and
-// survives a short push from the front through the walk API.
+// observer, data/engine/mujoco.yaml): it walks forward and turns in place for 20 s, solving
+// every frame, and survives a short push from the front through the walk API.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
+#include <vector>
 
 #include "../mujoco/mujoco_test_support.hpp"
 #include "rstep/config/engine_loader.hpp"
@@ -67,6 +70,32 @@ TEST(MujocoMpc, WalksForwardForTwentySecondsWithoutFalling) {
   const ex::WalkRow& last = run.result.rows.back();
   EXPECT_GT(last.com_true.x(), 0.5);
   EXPECT_LT(std::abs(last.com_true.y()), 0.5 * last.com_true.x());
+}
+
+TEST(MujocoMpc, TurnsInPlaceForTwentySecondsWithoutFalling) {
+  ex::MujocoWalkOptions o;
+  o.speed = {0.0, 0.0, 0.3};
+  o.duration = 20.0;
+  const MpcWalk run = mpcWalk(o);
+  const ex::WalkSummary& s = run.result.summary.walk;
+  ASSERT_FALSE(run.result.rows.empty());
+  EXPECT_FALSE(s.fell) << s.fall_time << " s: " << s.fall_reason;
+  EXPECT_EQ(run.statistics->failed, 0);
+  // The feet turn with the request: 16 landings (4 s) turn the last one by 0.3 rad/s x 4 s,
+  // within the plan's alternating opening and closing steps (0.15 rad).
+  std::vector<const Footstep*> landings;
+  for (const Footstep& f : run.result.footsteps) {
+    if (f.landing) landings.push_back(&f);
+  }
+  ASSERT_GT(landings.size(), 17u);
+  const Footstep& last = *landings.back();
+  const Footstep& before = *landings[landings.size() - 17];
+  EXPECT_NEAR(static_cast<double>(last.begin_frame - before.begin_frame) * 0.01, 4.0, 1e-9);
+  EXPECT_NEAR(
+      std::remainder(last.support_world.yaw - before.support_world.yaw - 1.2, 2 * std::numbers::pi),
+      0.0, 0.2);
+  // In place: the CoM stays within 0.3 m of the start.
+  EXPECT_LT(run.result.rows.back().com_true.norm(), 0.3);
 }
 
 TEST(MujocoMpc, SurvivesAOneNewtonSecondPushFromTheFront) {
