@@ -47,15 +47,24 @@ MpcWalk mpcWalk(ex::MujocoWalkOptions options) {
   return run;
 }
 
-TEST(MujocoMpc, WalksForwardForTwentySecondsWithoutFalling) {
+/// A 20 s walk at `speed`: it does not fall and every solve succeeds.
+MpcWalk twentySeconds(const Eigen::Vector3d& speed) {
   ex::MujocoWalkOptions o;
-  o.speed = {0.1, 0.0, 0.0};
+  o.speed = speed;
   o.duration = 20.0;
-  const MpcWalk run = mpcWalk(o);
+  MpcWalk run = mpcWalk(o);
   const ex::WalkSummary& s = run.result.summary.walk;
-  ASSERT_FALSE(run.result.rows.empty());
+  EXPECT_FALSE(run.result.rows.empty());
   EXPECT_FALSE(s.fell) << s.fall_time << " s: " << s.fall_reason;
   EXPECT_DOUBLE_EQ(s.duration, 20.0);
+  EXPECT_EQ(run.statistics->failed, 0);
+  return run;
+}
+
+TEST(MujocoMpc, WalksForwardForTwentySecondsWithoutFalling) {
+  const MpcWalk run = twentySeconds({0.1, 0.0, 0.0});
+  const ex::WalkSummary& s = run.result.summary.walk;
+  ASSERT_FALSE(run.result.rows.empty());
   // The MPC commanded from its start to the end and every solve succeeded.
   std::int64_t external = 0;
   for (const ex::WalkRow& row : run.result.rows) {
@@ -63,7 +72,6 @@ TEST(MujocoMpc, WalksForwardForTwentySecondsWithoutFalling) {
   }
   EXPECT_GT(external, 1800);
   EXPECT_EQ(run.statistics->solves, external);
-  EXPECT_EQ(run.statistics->failed, 0);
   EXPECT_GT(s.steps, 70);
   // It walks forwards, slower than asked and drifting sideways by about 1.5 cm/s (docs/mpc.md,
   // "On the MuJoCo Nao"): mostly forwards.
@@ -73,14 +81,8 @@ TEST(MujocoMpc, WalksForwardForTwentySecondsWithoutFalling) {
 }
 
 TEST(MujocoMpc, TurnsInPlaceForTwentySecondsWithoutFalling) {
-  ex::MujocoWalkOptions o;
-  o.speed = {0.0, 0.0, 0.3};
-  o.duration = 20.0;
-  const MpcWalk run = mpcWalk(o);
-  const ex::WalkSummary& s = run.result.summary.walk;
+  const MpcWalk run = twentySeconds({0.0, 0.0, 0.3});
   ASSERT_FALSE(run.result.rows.empty());
-  EXPECT_FALSE(s.fell) << s.fall_time << " s: " << s.fall_reason;
-  EXPECT_EQ(run.statistics->failed, 0);
   // The feet turn with the request: 16 landings (4 s) turn the last one by 0.3 rad/s x 4 s,
   // within the plan's alternating opening and closing steps (0.15 rad).
   std::vector<const Footstep*> landings;
