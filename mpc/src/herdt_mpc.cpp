@@ -212,18 +212,20 @@ HerdtMpc::HerdtMpc(const MpcParameters& parameters)
   reset();
 }
 
-void HerdtMpc::reset() noexcept {
+void HerdtMpc::reset(bool first_support_left) noexcept {
+  first_left_ = first_support_left;
   phase_ = 0;
   started_ = false;
   known_.fill(false);
   planned_.fill(false);
+  yaw_given_.fill(false);
   feet_.fill(Eigen::Vector2d::Zero());  // the ring's unknown entries are never read but copied
   yaw_.fill(0.0);
   heading_ = heading_time_ = yaw_rate_ = 0;
   initial_left_ = {0.0, p_.lateral_distance};
   initial_right_ = {0.0, -p_.lateral_distance};
   feet_[0] = 0.5 * (initial_left_ + initial_right_);
-  feet_[1] = initial_left_;
+  feet_[1] = first_left_ ? initial_left_ : initial_right_;
   known_[0] = known_[1] = true;
   planned_[0] = planned_[1] = true;
   has_plan_ = false;
@@ -231,6 +233,20 @@ void HerdtMpc::reset() noexcept {
   plan_u_y_.setZero();
   active_key_count_ = 0;
   last_n_ = last_me_ = last_mi_ = -1;
+}
+
+void HerdtMpc::setLandedFoot(int phase, const Eigen::Vector2d& ankle, double yaw) noexcept {
+  if (phase < 1 || phase > phase_ + 1 || !ankle.allFinite() || !std::isfinite(yaw)) return;
+  feet_[slot(phase)] = ankle;
+  yaw_[slot(phase)] = yaw;
+  known_[slot(phase)] = true;
+  planned_[slot(phase)] = true;
+}
+
+void HerdtMpc::setPlannedYaw(int phase, double yaw) noexcept {
+  if (phase <= phase_ || phase >= phase_ + kRing / 2 || !std::isfinite(yaw)) return;
+  yaw_[slot(phase)] = yaw;
+  yaw_given_[slot(phase)] = true;
 }
 
 int HerdtMpc::phaseAt(double time) const noexcept {
@@ -322,7 +338,7 @@ double HerdtMpc::reachShift(int phase) const noexcept {
 // heading + yaw_rate (landing - time), at most max_step_yaw from the foot before it.
 void HerdtMpc::planYaws(int first, double time) noexcept {
   for (int ph = first; ph <= phase_ + kMaxFeet + 1; ++ph) {
-    if (known_[slot(ph)]) continue;
+    if (known_[slot(ph)] || yaw_given_[slot(ph)]) continue;
     const double before = yaw_[slot(ph - 1)];
     const double heading = heading_ + yaw_rate_ * (ph * p_.step_period - time);
     yaw_[slot(ph)] = std::clamp(heading, before - p_.max_step_yaw, before + p_.max_step_yaw);
@@ -612,6 +628,7 @@ MpcSolveInfo HerdtMpc::solve(double time, const Eigen::Vector3d& state_x,
     known_[slot(phase_)] = true;  // landed where it was last planned (frozen before)
     known_[slot(phase_ + kRing / 2)] = false;
     planned_[slot(phase_ + kRing / 2)] = false;
+    yaw_given_[slot(phase_ + kRing / 2)] = false;
   }
   started_ = true;
   // Freeze the next foot when it lands within freeze_samples samples.
