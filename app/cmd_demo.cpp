@@ -170,6 +170,52 @@ int reportLegsComDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDe
   return kExitOk;
 }
 
+#ifdef RSTEP_HAVE_MPC
+// The MPC as the engine's balance controller beside the preview engine, on the stiff MuJoCo Nao
+// with its parameter set: an undisturbed walk and two pushes.
+int reportMpcMujocoDemo(const CLI::App& app, ex::MarkdownReport& md,
+                        const RobotDescription& robot) {
+  auto parameters = loadEngineParametersOr("", shippedFile("data/engine/mujoco.yaml"));
+  if (!parameters) return fail(app, parameters.error(), kExitUsage);
+  auto configurations = ex::parseConfigurations("reactive,no_reactive,mpc", "configurations");
+  if (!configurations) return fail(app, configurations.error(), kExitFailure);
+  const std::pair<double, double> pushes[] = {{0.0, 0.0}, {-10.0, 0.0}, {15.0, 0.0}};  // [N]
+  std::vector<std::vector<std::string>> rows;
+  for (const ex::EngineConfiguration& c : *configurations) {
+    std::vector<std::string> row{c.name};
+    for (const auto& [fx, fy] : pushes) {
+      ex::MujocoWalkOptions walk;
+      walk.duration = 10.0;
+      if (fx != 0.0 || fy != 0.0) walk.pushes = {{3.0, {fx, fy, 0.0}, 0.1}};
+      walk.balance = ex::balanceFactory(c);
+      walk.log = false;
+      auto walked = ex::runMujocoWalk(robot, ex::configured(*parameters, c), walk);
+      if (!walked) return fail(app, walked.error(), kExitFailure);
+      const ex::WalkSummary& w = walked->summary.walk;
+      row.push_back(w.fell ? "fell at " + number(w.fall_time, 3) + " s" : "no fall");
+      if (walk.pushes.empty()) {
+        row.push_back(number(w.average_speed.x(), 3));
+        row.push_back(number(100.0 * walked->summary.step_realisation.shortfall_mean, 2));
+      }
+    }
+    rows.push_back(std::move(row));
+  }
+  md.heading(3, "The MPC on the MuJoCo Nao, beside the preview engine")
+      .paragraph(
+          "`rstep walk --plant mujoco --config data/engine/mujoco.yaml --duration 10 "
+          "[--push 3:FX,0] [--no-reactive | --controller mpc]`, profile stiff, 0.1 m/s: the MPC "
+          "with automatic footstep placement (Herdt et al. 2010) as the engine's balance "
+          "controller, re-solved every frame by the structured solver on the engine's sensors "
+          "and observer (docs/mpc.md, \"On the MuJoCo Nao\"). The shortfall is the mean "
+          "difference between the commanded and the true steps (summary.json, "
+          "`step_realisation`).")
+      .table({"configuration", "10 s undisturbed", "average vx [m/s]", "step shortfall [cm]",
+              "1 N s from the front", "1.5 N s from behind"},
+             rows);
+  return kExitOk;
+}
+#endif
+
 // The MuJoCo Nao's robot profiles: their servos as the model has them, and a 10 s walk of each
 // with its parameter set.
 int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot) {
@@ -216,7 +262,12 @@ int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotD
       .table({"profile", "kp [N m/rad]", "torque limit [N m]", "command / sensor delay [frames]",
               "FSRs", "engine parameters", "10 s at 0.1 m/s", "steps", "average vx [m/s]"},
              rows);
-  return reportLegsComDemo(app, md, robot);
+  if (const int code = reportLegsComDemo(app, md, robot)) return code;
+#ifdef RSTEP_HAVE_MPC
+  return reportMpcMujocoDemo(app, md, robot);
+#else
+  return kExitOk;
+#endif
 }
 
 struct PushDemo {
@@ -512,7 +563,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 #ifdef RSTEP_HAVE_MUJOCO
   stage(count - 3, count,
         "robot profiles of the MuJoCo Nao: a 10 s walk on each, pushes from the front on "
-        "real_nao");
+        "real_nao, the MPC beside the preview engine");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);

@@ -335,6 +335,11 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_GT(front["reactive"], 1.5 * front["no_reactive"]);
   // The gyro's CoM velocity (engine.feedback: velocity) raises them by a quarter (1.27 times).
   EXPECT_GT(front["velocity"], 1.15 * front["reactive"]);
+#if defined(RSTEP_HAVE_MUJOCO) && defined(RSTEP_HAVE_MPC)
+  // The MPC on the MuJoCo Nao beside the preview engine: it walks the 10 s undisturbed.
+  EXPECT_NE(report.find("The MPC on the MuJoCo Nao, beside the preview engine"), std::string::npos);
+  EXPECT_NE(report.find("| mpc | no fall |"), std::string::npos) << report;
+#endif
 #ifdef RSTEP_HAVE_MUJOCO
   // One push trial on the MuJoCo Nao with and one without reactive stepping.
   EXPECT_TRUE(
