@@ -105,6 +105,14 @@ Expected<sim::Push> parsePush(const std::string& text, double default_duration) 
 #ifdef RSTEP_HAVE_MPC
 namespace {
 
+/// --solver: the MPC's QP solver by name.
+Expected<mpc::MpcSolver> solverFlag(const std::string& name) {
+  for (mpc::MpcSolver solver : {mpc::MpcSolver::kDense, mpc::MpcSolver::kRiccati}) {
+    if (name == mpc::toString(solver)) return solver;
+  }
+  return Error{"--solver", "'" + name + "'", "must be dense or riccati"};
+}
+
 /// `rstep walk --controller mpc`: the MPC baseline on the LIPM plant from the same request and
 /// pushes; the same kinds of outputs (log.csv, summary.json, top and x plots).
 int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
@@ -118,11 +126,9 @@ int runMpcWalkCommand(const CLI::App& app, const ex::WalkOptions& walk,
                 kExitUsage);
   }
   mpc::MpcWalkOptions options;
-  if (solver == "riccati") {
-    options.mpc.solver = mpc::MpcSolver::kRiccati;
-  } else if (solver != "dense") {
-    return fail(app, "--solver = '" + solver + "': must be dense or riccati", kExitUsage);
-  }
+  auto which = solverFlag(solver);
+  if (!which) return fail(app, which.error(), kExitUsage);
+  options.mpc.solver = *which;
   options.velocity = walk.speed.head<2>();
   options.yaw_rate = walk.speed.z();
   options.duration = walk.duration;
@@ -278,11 +284,9 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
   // --solver dense), its solves timed.
   std::shared_ptr<mpc::MpcSolveStatistics> mpc_statistics;
   if (controller == "mpc") {
-    if (solver != "dense" && solver != "riccati") {
-      return fail(app, "--solver = '" + solver + "': must be dense or riccati", kExitUsage);
-    }
-    const mpc::MpcSolver which =
-        solver == "dense" ? mpc::MpcSolver::kDense : mpc::MpcSolver::kRiccati;
+    auto parsed = solverFlag(solver);
+    if (!parsed) return fail(app, parsed.error(), kExitUsage);
+    const mpc::MpcSolver which = *parsed;
     mpc_statistics = std::make_shared<mpc::MpcSolveStatistics>();
     options.balance = [which, mpc_statistics] {
       return mpc::makeMpcBalance(which, mpc_statistics);

@@ -174,7 +174,9 @@ struct WalkingEngine::Impl {
   /// One frame: the stages below, in this order.
   void step(const WalkRequest& request, const SensorFrame& sensor_frame) noexcept;
   void holdFallen() noexcept;  ///< after the fall guard tripped: the last command stands
-  void planFrame(const WalkRequest& request, FrameScratch& s) noexcept;     ///< steps, p_ref
+  void planFrame(const WalkRequest& request, FrameScratch& s) noexcept;  ///< steps, p_ref
+  /// p_ref[next_reference_frame..last] from the plan into the controller's buffer.
+  void pushReferenceUntil(std::int64_t last) noexcept;
   void measure(const SensorFrame& sensor_frame, FrameScratch& s) noexcept;  ///< y of eq. (8)
   void control(FrameScratch& s) noexcept;  ///< eq. (5), (8), Algorithm 1 or the engine's rule
   /// The external balance controller's frame; false when it is not active (control runs).
@@ -350,11 +352,7 @@ void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
   const Eigen::Vector2d c = zmp.referenceAt(plan, 0);
   controller.reset({c.x(), 0.0, c.x()}, {c.y(), 0.0, c.y()}, 0);
   next_reference_frame = 1;
-  while (next_reference_frame <= p.preview.preview) {
-    const Eigen::Vector2d r = zmp.referenceAt(plan, next_reference_frame);
-    controller.pushReference(r.x(), r.y());
-    ++next_reference_frame;
-  }
+  pushReferenceUntil(p.preview.preview);
 
   // The standing pose: iterate the coordinate conversion from a neutral CoM guess.
   const Stance stance = plan.stanceAt(0);
@@ -724,7 +722,12 @@ void WalkingEngine::Impl::holdFallen() noexcept {
 void WalkingEngine::Impl::planFrame(const WalkRequest& request, FrameScratch& s) noexcept {
   // Footsteps until k + N + margin, then the newest reference samples p_ref[..k+N].
   plan.update(s.k, request);
-  while (next_reference_frame <= s.k + parameters.preview.preview) {
+  pushReferenceUntil(s.k + parameters.preview.preview);
+}
+
+void WalkingEngine::Impl::pushReferenceUntil(std::int64_t last) noexcept {
+  // The plan's reference samples from next_reference_frame to `last` into the buffer.
+  while (next_reference_frame <= last) {
     const Eigen::Vector2d r = zmp.referenceAt(plan, next_reference_frame);
     if (!controller.pushReference(r.x(), r.y())) break;
     ++next_reference_frame;
@@ -777,11 +780,7 @@ void WalkingEngine::Impl::restartPreview(std::int64_t k) noexcept {
   // The state the external controller left, v = 0, p_ref[k+1..k+N] regenerated from the plan.
   controller.reset(controller.axis(0).observedState(), controller.axis(1).observedState(), k);
   next_reference_frame = k + 1;
-  while (next_reference_frame <= k + parameters.preview.preview) {
-    const Eigen::Vector2d r = zmp.referenceAt(plan, next_reference_frame);
-    if (!controller.pushReference(r.x(), r.y())) break;
-    ++next_reference_frame;
-  }
+  pushReferenceUntil(k + parameters.preview.preview);
 }
 
 bool WalkingEngine::Impl::externalControl(FrameScratch& s) noexcept {
