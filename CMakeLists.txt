@@ -104,6 +104,10 @@ if(RSTEP_BUILD_APP)
   # The simulated Nao in MuJoCo 2.2.2 (libmujoco-dev); depends on the core.
   if(RSTEP_BUILD_MUJOCO AND EXISTS ${PROJECT_SOURCE_DIR}/sim/mujoco/CMakeLists.txt)
     add_subdirectory(sim/mujoco)
+    # Its options from YAML (rstep walk --model FILE); depends on both.
+    if(TARGET rstep_config)
+      add_subdirectory(config/mujoco)
+    endif()
   endif()
   # Experiments (LIPM example, reports, plots, and on the MuJoCo Nao); depend on the plants.
   add_subdirectory(experiments)

@@ -17,7 +17,7 @@ endif()
 # experiments (experiments/ defines the target before app/ is added).
 if(TARGET rstep_mujoco_experiments)
   target_sources(rstep PRIVATE cmd_experiment_trials.cpp)
-  target_link_libraries(rstep PRIVATE rstep::mujoco_experiments)
+  target_link_libraries(rstep PRIVATE rstep::mujoco_experiments rstep::config_mujoco)
   target_compile_definitions(rstep PRIVATE RSTEP_HAVE_MUJOCO=1)
 endif()
 

@@ -8,6 +8,7 @@
 #include "rstep/config/parameter_text.hpp"
 #include "rstep/config/robot_loader.hpp"
 #ifdef RSTEP_HAVE_MUJOCO
+#include "rstep/config/mujoco_loader.hpp"
 #include "rstep/mujoco/declared_options.hpp"
 #endif
 
@@ -53,6 +54,7 @@ Command addConfigCommand(CLI::App& parent) {
   auto print = std::make_shared<std::string>();
   auto check_robot = std::make_shared<std::string>();
   auto print_robot = std::make_shared<std::string>();
+  auto print_model = std::make_shared<std::string>();
   app->add_flag("--defaults", *defaults, "print every parameter's library default as YAML");
   app->add_option("--check", *check,
                   "check an engine parameter file: 'ok' or the refused key, its "
@@ -64,31 +66,46 @@ Command addConfigCommand(CLI::App& parent) {
                   "key, its value, line and allowed range (exit code 2)");
   app->add_option("--print-robot", *print_robot,
                   "print a robot description as it was read, every key with unit and meaning");
+#ifdef RSTEP_HAVE_MUJOCO
+  app->add_option("--print-model", *print_model,
+                  "print a MuJoCo robot profile's options (stiff, real_nao, simrobot2016) as a "
+                  "--model file, every key with unit and meaning")
+      ->type_name("PROFILE");
+#endif
   app->add_flag("--markdown", *markdown,
                 "print the tables of docs/parameters.md, docs/simulation.md and docs/robot.md");
   app->require_option(1);  // exactly one of them
-  return {app, [app, defaults, markdown, check, print, check_robot, print_robot]() -> int {
-            if (*defaults) {
-              std::fputs(config::engineParametersYaml(EngineParameters{}).c_str(), stdout);
-              return kExitOk;
-            }
-            if (*markdown) {
-              printTables();
-              return kExitOk;
-            }
-            const auto load_engine = [](const std::string& f) {
-              return config::loadEngineParameters(f);
-            };
-            const auto load_robot = [](const std::string& f) {
-              return config::loadRobotDescription(f);
-            };
-            if (!check->empty() || !print->empty()) {
-              return checkOrPrint(*app, check->empty() ? *print : *check, !check->empty(),
-                                  load_engine, config::engineParametersYaml);
-            }
-            return checkOrPrint(*app, check_robot->empty() ? *print_robot : *check_robot,
-                                !check_robot->empty(), load_robot, config::robotDescriptionYaml);
-          }};
+  return {
+      app, [app, defaults, markdown, check, print, check_robot, print_robot, print_model]() -> int {
+        if (*defaults) {
+          std::fputs(config::engineParametersYaml(EngineParameters{}).c_str(), stdout);
+          return kExitOk;
+        }
+        if (*markdown) {
+          printTables();
+          return kExitOk;
+        }
+#ifdef RSTEP_HAVE_MUJOCO
+        if (!print_model->empty()) {
+          auto profile = profileFlag(*print_model);
+          if (!profile) return fail(*app, profile.error().message(), kExitUsage);
+          std::fputs(config::mujocoOptionsYaml(mujoco::profileOptions(*profile)).c_str(), stdout);
+          return kExitOk;
+        }
+#endif
+        const auto load_engine = [](const std::string& f) {
+          return config::loadEngineParameters(f);
+        };
+        const auto load_robot = [](const std::string& f) {
+          return config::loadRobotDescription(f);
+        };
+        if (!check->empty() || !print->empty()) {
+          return checkOrPrint(*app, check->empty() ? *print : *check, !check->empty(), load_engine,
+                              config::engineParametersYaml);
+        }
+        return checkOrPrint(*app, check_robot->empty() ? *print_robot : *check_robot,
+                            !check_robot->empty(), load_robot, config::robotDescriptionYaml);
+      }};
 }
 
 }  // namespace rstep::app

@@ -43,6 +43,7 @@ struct EnvelopeFlags {
 #ifdef RSTEP_HAVE_MUJOCO
   ex::MujocoSensorNoise noise;
   std::optional<double> torque_scale;
+  std::string model;  ///< --model FILE
   std::string profile{mujoco::name(mujoco::RobotProfile::kStiff)};
 #endif
 };
@@ -122,6 +123,9 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
 
   ex::EnvelopePlant plant;
   if (!mujoco_plant) {
+#ifdef RSTEP_HAVE_MUJOCO
+    if (!f.model.empty()) return fail(app, "--model needs --plant mujoco", kExitUsage);
+#endif
     ex::WalkOptions walk;
     walk.speed = request;
     walk.delay_frames = f.delay;
@@ -146,6 +150,9 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
     auto profile = profileFlag(f.profile);
     if (!profile) return fail(app, profile.error(), kExitUsage);
     walk.profile = *profile;
+    auto model = modelFlag(f.model, *profile);
+    if (!model) return fail(app, model.error(), kExitUsage);
+    walk.model_override = std::move(model).value();
     walk.speed = request;
     walk.noise = f.noise;
     if (f.gyro_noise) walk.noise.gyro = f.gyro_noise;
@@ -275,7 +282,7 @@ Command addEnvelopeCommand(CLI::App& experiment) {
       "gyro noise, std (rad/s; lipm: of the roll and pitch rates, default 0; mujoco: default "
       "the profile's)");
 #ifdef RSTEP_HAVE_MUJOCO
-  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale, false);
+  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale, f->model, false);
 #endif
   return {app, [app, f] { return runEnvelopeCommand(*app, *f); }};
 }

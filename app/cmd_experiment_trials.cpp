@@ -64,6 +64,7 @@ struct TrialFlags {
   std::string profile{mujoco::name(mujoco::RobotProfile::kStiff)};
   ex::MujocoSensorNoise noise;
   std::optional<double> torque_scale;
+  std::string model;  ///< --model FILE
 };
 
 // Progress on stderr: one line a trial, or one line rewritten in place on a terminal.
@@ -125,6 +126,9 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
   auto profile = profileFlag(f.profile);
   if (!profile) return fail(app, profile.error(), kExitUsage);
   options.profile = *profile;
+  auto model = modelFlag(f.model, *profile);
+  if (!model) return fail(app, model.error(), kExitUsage);
+  options.model_override = std::move(model).value();
   options.noise = f.noise;
   options.torque_scale = f.torque_scale;
   switch (experiment) {
@@ -262,7 +266,7 @@ Command addTrialCommand(CLI::App& experiment, ex::TrialExperiment kind,
   app->add_option("--duration", f->duration, "simulated time of a trial (s); default: see docs");
   app->add_option("--window", f->window,
                   "the per-trial draw's range (s of walking; default one step cycle)");
-  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale);
+  addMujocoModelOptions(*app, f->profile, f->noise, f->torque_scale, f->model);
   switch (kind) {
     case ex::TrialExperiment::kPush:
       app->add_option("--time", f->time, "earliest push start (s, default 6.5)");

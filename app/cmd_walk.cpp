@@ -19,6 +19,7 @@
 #include "rstep/mpc/mpc_walk.hpp"
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
+#include "rstep/config/mujoco_loader.hpp"
 #include "rstep/experiments/mujoco_walk.hpp"
 #endif
 
@@ -251,6 +252,7 @@ struct MujocoFlags {
   std::string beam;  ///< X[,Y[,YAW]]
   double beam_length = 1.0;
   std::optional<double> torque_scale;
+  std::string model;  ///< --model FILE
   std::string profile{mujoco::name(mujoco::RobotProfile::kStiff)};
   ex::MujocoSensorNoise noise;
 };
@@ -305,6 +307,9 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
   auto profile = profileFlag(flags.profile);
   if (!profile) return fail(app, profile.error(), kExitUsage);
   options.profile = *profile;
+  auto model = modelFlag(flags.model, *profile);
+  if (!model) return fail(app, model.error(), kExitUsage);
+  options.model_override = std::move(model).value();
   if (delay_given) ex::setSensorDelay(walk.delay_frames, options, parameters);
   if (!flags.pendulum.empty()) {
     // T[:MOMENTUM]: release time [s], bob momentum at the hit [N s].
@@ -400,7 +405,8 @@ int runMujocoWalkCommand(const CLI::App& app, const ex::WalkOptions& walk, bool 
 
 #ifdef RSTEP_HAVE_MUJOCO
 void addMujocoModelOptions(CLI::App& app, std::string& profile, ex::MujocoSensorNoise& noise,
-                           std::optional<double>& torque_scale, bool gyro_flag) {
+                           std::optional<double>& torque_scale, std::string& model_file,
+                           bool gyro_flag) {
   app.add_option("--profile", profile,
                  "mujoco: the simulated robot: stiff, real_nao or simrobot2016 (servos, latencies, "
                  "sensor noise and delay; docs/simulation.md)")
@@ -409,6 +415,11 @@ void addMujocoModelOptions(CLI::App& app, std::string& profile, ex::MujocoSensor
                  "mujoco: the leg motors' torque limit as a multiple of the description's "
                  "max_torque (default " +
                      formatValue(mujoco::ModelOptions{}.torque_scale) + ", docs/simulation.md)");
+  app.add_option("--model", model_file,
+                 "mujoco: a YAML file of model and simulation options (a map `mujoco`: servo, "
+                 "kp, servo_time_constant, delay_frames, ...) applied on top of the profile's; "
+                 "`rstep config --print-model` writes one (docs/simulation.md)")
+      ->type_name("FILE");
   app.add_option("--joint-noise", noise.joint,
                  "mujoco: encoder noise, std (rad; default the profile's)");
   app.add_option("--body-angle-noise", noise.body_angle,
@@ -427,6 +438,18 @@ Expected<mujoco::RobotProfile> profileFlag(const std::string& text) {
   auto profile = mujoco::parseRobotProfile(text);
   if (!profile) return Error{"--profile", text, profile.error().allowed};
   return profile;
+}
+
+Expected<std::function<std::optional<Error>(mujoco::SimulationOptions&)>> modelFlag(
+    const std::string& file, mujoco::RobotProfile profile) {
+  using Override = std::function<std::optional<Error>(mujoco::SimulationOptions&)>;
+  if (file.empty()) return Override{};
+  if (auto checked = config::loadMujocoOptions(file, mujoco::profileOptions(profile)); !checked) {
+    return checked.error();
+  }
+  auto applied = config::mujocoOptionsOverride(file);
+  if (!applied) return applied.error();
+  return Override(std::move(applied).value());
 }
 #endif
 
@@ -530,7 +553,7 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("X[,Y[,YAW]]");
   app->add_option("--beam-length", mf.beam_length, "mujoco: length of the beam (m)")
       ->capture_default_str();
-  addMujocoModelOptions(*app, mf.profile, mf.noise, mf.torque_scale, false);
+  addMujocoModelOptions(*app, mf.profile, mf.noise, mf.torque_scale, mf.model, false);
 #endif
   return {
       app, [app, o, delay, solver]() -> int {
@@ -540,9 +563,10 @@ Command addWalkCommand(CLI::App& parent) {
           return fail(*app, "--plant = '" + o->plant + "': must be lipm or mujoco", kExitUsage);
         }
         const MujocoFlags& m = o->mujoco;
-        if (!mujoco_plant &&
-            (!m.video.empty() || !m.pendulum.empty() || !m.beam.empty() || m.torque_scale)) {
-          return fail(*app, "--video, --pendulum, --beam and --torque-scale need --plant mujoco",
+        if (!mujoco_plant && (!m.video.empty() || !m.pendulum.empty() || !m.beam.empty() ||
+                              m.torque_scale || !m.model.empty())) {
+          return fail(*app,
+                      "--video, --pendulum, --beam, --torque-scale and --model need --plant mujoco",
                       kExitUsage);
         }
 #else

@@ -50,14 +50,20 @@ Command addEnvelopeCommand(CLI::App& experiment);
 
 #ifdef RSTEP_HAVE_MUJOCO
 /// The MuJoCo model and sensor options of `rstep walk` and the experiments: --profile,
-/// --torque-scale and --joint-noise, --body-angle-noise, --gyro-noise, --accelerometer-noise,
+/// --torque-scale, --model and --joint-noise, --body-angle-noise, --gyro-noise,
+/// --accelerometer-noise,
 /// --fsr-noise (unset: the profile's).
 /// gyro_flag = false: the caller registers --gyro-noise itself (it applies to the LIPM too).
 void addMujocoModelOptions(CLI::App& app, std::string& profile,
                            experiments::MujocoSensorNoise& noise,
-                           std::optional<double>& torque_scale, bool gyro_flag = true);
+                           std::optional<double>& torque_scale, std::string& model_file,
+                           bool gyro_flag = true);
 /// --profile's value as a robot profile; the error names --profile.
 Expected<mujoco::RobotProfile> profileFlag(const std::string& text);
+/// --model FILE's keys as an override of the profile's options, checked on that profile now;
+/// empty for no file. Errors name the file's key (docs/simulation.md).
+Expected<std::function<std::optional<Error>(mujoco::SimulationOptions&)>> modelFlag(
+    const std::string& file, mujoco::RobotProfile profile);
 #endif
 
 /// A staging directory beside `out` (".<name>.partial-<pid>"), created: a run writes there and

@@ -14,6 +14,7 @@ set(_rstep_components
   config rstep_config config/include
   sim rstep_sim sim/include
   mujoco rstep_mujoco sim/mujoco/include
+  config_mujoco rstep_config_mujoco config/mujoco/include
   experiments rstep_experiments experiments/include
   mujoco_experiments rstep_mujoco_experiments -
   mpc rstep_mpc mpc/include

@@ -555,6 +555,42 @@ TEST(CliWalkMujoco, BadArgumentsExitTwoAndWriteNothing) {
   EXPECT_FALSE(fs::exists(dir.path() / "v.mp4"));
 }
 
+TEST(CliWalkMujoco, AModelFileSetsTheProfilesOptionsAndItsErrorsNameTheKey) {
+  TempDir dir;
+  // A profile's options, printed as a model file, walk exactly as the profile does.
+  const Outcome printed = rstep("config --print-model real_nao");
+  ASSERT_EQ(printed.exit_code, 0) << printed.err;
+  EXPECT_NE(printed.out.find("  servo: second_order"), std::string::npos) << printed.out;
+  EXPECT_NE(printed.out.find("  command_delay_frames: 2"), std::string::npos) << printed.out;
+  const fs::path same = dir.path() / "real_nao.yaml";
+  std::ofstream(same) << printed.out;
+  const std::string walk = "walk --plant mujoco --duration 1.5 --profile real_nao --config " +
+                           std::string(RSTEP_SOURCE_DIR "/data/engine/mujoco_real_nao.yaml");
+  ASSERT_EQ(rstep(walk + " --out " + quote(dir.path() / "a")).exit_code, 0);
+  ASSERT_EQ(rstep(walk + " --model " + quote(same) + " --out " + quote(dir.path() / "b")).exit_code,
+            0);
+  EXPECT_EQ(readFile(dir.path() / "a" / "log.csv"), readFile(dir.path() / "b" / "log.csv"));
+  // One key changed: a different robot.
+  const fs::path faster = dir.path() / "faster.yaml";
+  std::ofstream(faster) << "mujoco:\n  servo_time_constant: 0.019\n";
+  ASSERT_EQ(
+      rstep(walk + " --model " + quote(faster) + " --out " + quote(dir.path() / "c")).exit_code, 0);
+  EXPECT_NE(readFile(dir.path() / "a" / "log.csv"), readFile(dir.path() / "c" / "log.csv"));
+
+  const fs::path bad = dir.path() / "bad.yaml";
+  std::ofstream(bad) << "mujoco:\n  joint_noise: 0\n  delay_frames: 40\n";
+  const Outcome refused =
+      rstep(walk + " --model " + quote(bad) + " --out " + quote(dir.path() / "d"));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("mujoco.delay_frames = 40 (" + bad.string() + " line 3)"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "d"));
+  EXPECT_EQ(rstep("walk --model " + quote(same) + " --out " + quote(dir.path() / "e")).exit_code,
+            2);
+  EXPECT_EQ(rstep("config --print-model moon").exit_code, 2);
+}
+
 TEST(CliExperiment, APushExperimentWritesTrialsResultsAndPlots) {
   TempDir dir;
   const fs::path out = dir.path() / "push";

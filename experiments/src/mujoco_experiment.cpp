@@ -221,6 +221,7 @@ MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, d
   w.noise = o.noise;
   w.profile = o.profile;
   w.torque_scale = o.torque_scale;
+  w.model_override = o.model_override;
   w.log = false;
   switch (o.experiment) {
     case TrialExperiment::kPush: {

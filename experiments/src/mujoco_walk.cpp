@@ -170,6 +170,9 @@ EngineParameters walkParameters(const EngineParameters& parameters,
 Expected<mujoco::SimulationOptions> simulationOptions(const MujocoWalkOptions& options) {
   if (auto e = validate(options)) return *e;
   mujoco::SimulationOptions so = mujoco::profileOptions(options.profile);
+  if (options.model_override) {
+    if (auto e = options.model_override(so)) return *e;
+  }
   if (options.delay_frames) so.delay_frames = *options.delay_frames;
   so.seed = options.seed;
   const MujocoSensorNoise& n = options.noise;

@@ -9,8 +9,10 @@ rstep_test(test_mujoco
   test_mujoco_simulation.cpp
   test_mujoco_engine.cpp
   test_mujoco_profiles.cpp
+  test_mujoco_loader.cpp
 )
-target_link_libraries(test_mujoco PRIVATE rstep::mujoco rstep::config mujoco::mujoco)
+target_link_libraries(test_mujoco PRIVATE rstep::mujoco rstep::config rstep::config_mujoco
+                                          mujoco::mujoco)
 target_compile_definitions(test_mujoco PRIVATE RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Rendering: a process of its own (an OpenGL context; it re-runs itself under xvfb-run when

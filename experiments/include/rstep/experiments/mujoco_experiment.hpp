@@ -86,6 +86,7 @@ struct TrialExperimentOptions {
   MujocoSensorNoise noise;
   mujoco::RobotProfile profile = mujoco::RobotProfile::kStiff;  ///< the simulated robot
   std::optional<double> torque_scale;                           ///< MujocoWalkOptions::torque_scale
+  std::function<std::optional<Error>(mujoco::SimulationOptions&)> model_override;  ///< idem
   /// Where the engine parameters came from (e.g. the --config file), for results.md.
   std::string parameters_source = "the library defaults";
   /// Render the first trial of each configuration into <video_dir>/video_<configuration>.mp4

@@ -59,6 +59,9 @@ struct MujocoWalkOptions {
   /// The model's leg torque limits / the description's (mujoco::ModelOptions::torque_scale,
   /// refused as "mujoco.torque_scale"); nullopt: the model's default.
   std::optional<double> torque_scale;
+  /// Applied to the profile's options before the flags above (e.g. a --model file's keys,
+  /// rstep::config::mujocoOptionsOverride); its error is the run's. Empty: none.
+  std::function<std::optional<Error>(mujoco::SimulationOptions&)> model_override;
   /// Renders the run into this MP4 (needs an X display and ffmpeg; mujoco::VideoRecorder).
   std::optional<std::filesystem::path> video;
   mujoco::VideoOptions video_options;
