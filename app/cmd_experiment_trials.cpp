@@ -64,7 +64,8 @@ struct TrialFlags {
   std::string profile{mujoco::name(mujoco::RobotProfile::kStiff)};
   ex::MujocoSensorNoise noise;
   std::optional<double> torque_scale;
-  std::string model;  ///< --model FILE
+  std::string model;           ///< --model FILE
+  std::string configurations;  ///< --configurations LIST; empty: the experiment's
 };
 
 // Progress on stderr: one line a trial, or one line rewritten in place on a terminal.
@@ -119,6 +120,11 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
                 kExitUsage);
   }
   options.trials = f.trials;
+  if (!f.configurations.empty()) {
+    auto parsed = ex::parseConfigurations(f.configurations, "--configurations");
+    if (!parsed) return fail(app, parsed.error(), kExitUsage);
+    options.configurations = std::move(parsed).value();
+  }
   options.seed = f.seed;
   options.jobs = f.jobs;
   options.duration = f.duration;
@@ -199,7 +205,7 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
   if (f.video) options.video_dir = staging;
 
   const ex::TrialExperimentOptions resolved = ex::resolveDefaults(options, parameters);
-  const std::size_t configurations = ex::trialConfigurations(experiment).size();
+  const std::size_t configurations = resolved.configurations.size();
   if (root) {
     std::fprintf(stderr,
                  "experiment %s: %d trials per configuration x %zu configurations, %g s each, %d "
@@ -208,7 +214,7 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
                  f.jobs == 1 ? "" : "s", ex::ProcessGroup::size(),
                  ex::ProcessGroup::size() == 1 ? "" : "es");
   }
-  Progress progress(ex::trialConfigurations(experiment));
+  Progress progress(resolved.configurations);
   auto result =
       ex::runTrialExperiment(*robot, parameters, options,
                              [&progress, root](const ex::TrialResult& t, int finished, int total) {
@@ -235,8 +241,11 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
                 c.configuration.name.c_str(), c.falls, c.trials, 100 * c.fall_rate_ci95[0],
                 100 * c.fall_rate_ci95[1]);
   }
-  std::printf("Fisher's exact test (reactive vs no_reactive, two-sided): p = %.3g\n",
-              result->fisher_p);
+  if (result->configurations.size() >= 2) {
+    std::printf("Fisher's exact test (%s vs %s, two-sided): p = %.3g\n",
+                result->configurations[0].name.c_str(), result->configurations[1].name.c_str(),
+                result->fisher_p);
+  }
   std::printf("wrote %s/: trials.csv, results.json, results.md, fig9_*%s%s\n", out.c_str(),
               outputs->plots_rendered ? "" : " (PNG skipped: no gnuplot)",
               f.video ? ", video_*.mp4" : "");
@@ -250,6 +259,10 @@ Command addTrialCommand(CLI::App& experiment, ex::TrialExperiment kind,
   auto f = std::make_shared<TrialFlags>();
   app->add_option("--trials", f->trials,
                   "trials per configuration (default: push 10, pendulum 30, beam 10)");
+  app->add_option("--configurations", f->configurations,
+                  "compared configurations, comma-separated: reactive, no_reactive, no_observer, "
+                  "capture_point, authors, velocity, mpc (default: reactive,no_reactive; beam: "
+                  "reactive,no_reactive,no_observer); Fisher's test compares the first two");
   app->add_option("--seed", f->seed, "seed of the trials' draws")->capture_default_str();
   app->add_option("--jobs", f->jobs, "threads, [1, 64]; the results do not depend on it")
       ->capture_default_str();

@@ -162,9 +162,12 @@ class JsonReader {
       return string(j.string);
     }
     if (literal("null")) return true;
-    if (literal("true") || literal("false")) {
-      j.kind = Json::kBool;
-      return true;
+    for (const bool value : {true, false}) {  // number: 1 for true, 0 for false
+      if (literal(value ? "true" : "false")) {
+        j.kind = Json::kBool;
+        j.number = value ? 1 : 0;
+        return true;
+      }
     }
     const char* begin = text_.c_str() + pos_;
     char* end = nullptr;

@@ -591,6 +591,35 @@ TEST(CliWalkMujoco, AModelFileSetsTheProfilesOptionsAndItsErrorsNameTheKey) {
   EXPECT_EQ(rstep("config --print-model moon").exit_code, 2);
 }
 
+TEST(CliExperiment, TheTrialExperimentsCompareTheConfigurationsTheyAreGiven) {
+  TempDir dir;
+  const fs::path out = dir.path() / "push";
+  const Outcome r = rstep(
+      "experiment push --configurations no_observer,capture_point --trials 1 --time 1 "
+      "--duration 2 --jobs 2 --out " +
+          quote(out),
+      kNoGnuplot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Fisher's exact test (no_observer vs capture_point"), std::string::npos)
+      << r.out;
+  const Json results = parseJson(readFile(out / "results.json"));
+  const Json& configurations = *results.find("configurations");
+  ASSERT_EQ(configurations.items.size(), 2u);
+  EXPECT_EQ(configurations.items[0].find("name")->string, "no_observer");
+  EXPECT_EQ(configurations.items[1].find("name")->string, "capture_point");
+  // Each trial walked its configuration's engine.
+  const Json open_loop = parseJson(readFile(out / "trial_no_observer" / "summary.json"));
+  EXPECT_EQ(open_loop.find("observer")->number, 0);
+  const Json capture = parseJson(readFile(out / "trial_capture_point" / "summary.json"));
+  EXPECT_EQ(capture.find("observer")->number, 1);
+  EXPECT_EQ(capture.find("reactive")->number, 1);
+  const Outcome bad = rstep("experiment pendulum --configurations reactive,moon --out " +
+                            quote(dir.path() / "bad"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--configurations"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "bad"));
+}
+
 TEST(CliExperiment, APushExperimentWritesTrialsResultsAndPlots) {
   TempDir dir;
   const fs::path out = dir.path() / "push";

@@ -179,6 +179,7 @@ std::vector<TrialConfiguration> trialConfigurations(TrialExperiment experiment) 
 TrialExperimentOptions resolveDefaults(const TrialExperimentOptions& options,
                                        const EngineParameters& parameters) {
   TrialExperimentOptions o = options;
+  if (o.configurations.empty()) o.configurations = trialConfigurations(o.experiment);
   if (!o.trials) {
     o.trials = o.experiment == TrialExperiment::kPendulum ? 30 : 10;
   }
@@ -206,7 +207,8 @@ TrialExperimentOptions resolveDefaults(const TrialExperimentOptions& options,
 }
 
 MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, double* draw) {
-  const std::vector<TrialConfiguration> configurations = trialConfigurations(o.experiment);
+  const std::vector<TrialConfiguration> configurations =
+      o.configurations.empty() ? trialConfigurations(o.experiment) : o.configurations;
   const TrialConfiguration& c =
       configurations[static_cast<std::size_t>(index) % configurations.size()];
   const std::uint64_t seed = derivedSeed(o.seed, static_cast<std::uint64_t>(index));
@@ -217,6 +219,7 @@ MujocoWalkOptions trialWalkOptions(const TrialExperimentOptions& o, int index, d
   w.duration = o.duration.value_or(10.0);
   w.reactive = c.reactive;
   w.observer = c.observer;
+  w.balance = balanceFactory(c);
   w.seed = seed;
   w.noise = o.noise;
   w.profile = o.profile;
@@ -310,7 +313,7 @@ std::optional<Error> validate(const TrialExperimentOptions& in,
   }
   // What the simulation checks itself (e.g. the pendulum's largest momentum), for the first
   // trial of every configuration (the others differ only in their draw).
-  const int configurations = static_cast<int>(trialConfigurations(o.experiment).size());
+  const int configurations = static_cast<int>(o.configurations.size());
   for (int i = 0; i < configurations; ++i) {
     const MujocoWalkOptions walk = trialWalkOptions(o, i);
     auto so = simulationOptions(walk);
@@ -332,8 +335,8 @@ Expected<TrialExperimentResult> runTrialExperiment(const RobotDescription& descr
   if (auto e = validate(options, parameters)) return *e;
   TrialExperimentResult result;
   result.options = resolveDefaults(options, parameters);
-  result.configurations = trialConfigurations(options.experiment);
   const TrialExperimentOptions& o = result.options;
+  result.configurations = o.configurations;
   const int n = static_cast<int>(result.configurations.size());
   const int total = *o.trials * n;
   result.trials.resize(static_cast<std::size_t>(total));
@@ -358,7 +361,9 @@ Expected<TrialExperimentResult> runTrialExperiment(const RobotDescription& descr
            ".mp4");
       walk.video = trial.video;
     }
-    auto walked = runMujocoWalk(description, parameters, walk);
+    const TrialConfiguration& c =
+        result.configurations[static_cast<std::size_t>(trial.configuration)];
+    auto walked = runMujocoWalk(description, configured(parameters, c), walk);
     if (!walked) {
       const std::lock_guard<std::mutex> lock(mutex);
       if (!first_error) first_error = walked.error();
@@ -458,9 +463,11 @@ Expected<TrialExperimentResult> runTrialExperiment(const RobotDescription& descr
     outcome.fall_rate_ci95 = wilsonInterval(outcome.falls, outcome.trials);
     result.outcomes.push_back(outcome);
   }
-  // Configurations 0 and 1 are reactive and no_reactive in every experiment.
-  result.fisher_p = fisherExactTwoSided(result.outcomes[0].falls, result.outcomes[0].trials,
-                                        result.outcomes[1].falls, result.outcomes[1].trials);
+  // The first two (by default reactive and no_reactive).
+  if (result.outcomes.size() >= 2) {
+    result.fisher_p = fisherExactTwoSided(result.outcomes[0].falls, result.outcomes[0].trials,
+                                          result.outcomes[1].falls, result.outcomes[1].trials);
+  }
   return result;
 }
 
@@ -593,8 +600,12 @@ std::string resultsMarkdown(const TrialExperimentResult& result, bool plots_rend
       rows);
   char p[64];
   std::snprintf(p, sizeof p, "%.3g", result.fisher_p);
-  md.paragraph(std::string("Fisher's exact test, two-sided, reactive against no_reactive: p = ") +
-               p + ". Every trial: [trials.csv](trials.csv).");
+  const std::string test = result.configurations.size() >= 2
+                               ? "Fisher's exact test, two-sided, " +
+                                     result.configurations[0].name + " against " +
+                                     result.configurations[1].name + ": p = " + p + ". "
+                               : std::string();
+  md.paragraph(test + "Every trial: [trials.csv](trials.csv).");
   for (const TrialConfiguration& c : result.configurations) {
     const std::string stem = "fig9_" + c.name;
     if (plots_rendered) {

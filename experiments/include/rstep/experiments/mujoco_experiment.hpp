@@ -38,8 +38,8 @@ const char* beamLayoutName(BeamLayout layout);  ///< "one-foot", "both-feet"
 /// One compared configuration of the engine (configuration.hpp).
 using TrialConfiguration = EngineConfiguration;
 
-/// The configurations an experiment compares: push and pendulum: reactive, no_reactive; beam:
-/// reactive, no_reactive, no_observer (reactive stepping on, observer off).
+/// The configurations an experiment compares by default: push and pendulum: reactive,
+/// no_reactive; beam: reactive, no_reactive, no_observer (reactive stepping on, observer off).
 std::vector<TrialConfiguration> trialConfigurations(TrialExperiment experiment);
 
 /// docs/experiments.md has the table (defaults from the paper's section VI).
@@ -82,6 +82,11 @@ struct TrialExperimentOptions {
   /// [beam_x, beam_x + window * beam_speed) [s], [0, 10]; unset: one step cycle (2
   /// walking.step_duration).
   std::optional<double> window;
+
+  /// The compared configurations (configuration.hpp: reactive, no_reactive, no_observer,
+  /// capture_point, authors, velocity, mpc); empty: trialConfigurations(experiment). Fisher's
+  /// test compares the first two.
+  std::vector<TrialConfiguration> configurations;
 
   MujocoSensorNoise noise;
   mujoco::RobotProfile profile = mujoco::RobotProfile::kStiff;  ///< the simulated robot
@@ -131,7 +136,7 @@ struct TrialExperimentResult {
   std::vector<TrialConfiguration> configurations;
   std::vector<TrialResult> trials;             ///< by index
   std::vector<ConfigurationOutcome> outcomes;  ///< by configuration
-  double fisher_p = 1;                         ///< two-sided, reactive against no_reactive
+  double fisher_p = 1;  ///< two-sided, the first configuration against the second (1: one)
 };
 
 /// The options with their defaults filled in (trials, duration, window).
