@@ -127,7 +127,8 @@ void reportLipm(ex::MarkdownReport& md, const std::string& title, const std::str
 
 #ifdef RSTEP_HAVE_MUJOCO
 // Pushes from the front on the real_nao profile: the CoM measured from the legs with its rate
-// (mujoco_real_nao_legs.yaml) against the profile's set (the tilt model of Fig. 1), with and
+// (mujoco_real_nao_legs.yaml), the same with steps that take a faster correction
+// (mujoco_real_nao_steps.yaml), and the profile's set (the tilt model of Fig. 1), with and
 // without reactive stepping (docs/engine.md, "The CoM from the legs").
 int reportLegsComDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot) {
   struct Set {
@@ -136,6 +137,7 @@ int reportLegsComDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDe
   };
   const Set sets[] = {{"data/engine/mujoco_real_nao_legs.yaml", true},
                       {"data/engine/mujoco_real_nao_legs.yaml", false},
+                      {"data/engine/mujoco_real_nao_steps.yaml", true},
                       {"data/engine/mujoco_real_nao.yaml", true},
                       {"data/engine/mujoco_real_nao.yaml", false}};
   const std::pair<double, double> pushes[] = {{4.0, 1.0}, {4.25, 1.3}};  // [s], [N s]
@@ -165,7 +167,10 @@ int reportLegsComDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDe
           "T:FX,0 [--no-reactive]`, 0.1 s pulses from the front. On this profile's soft servos "
           "a push first bends the joints: the CoM measured from the legs' joint angles with "
           "its rate as a third observer output sees it, the tilt model of the paper's Fig. 1 "
-          "does not (docs/engine.md, \"The CoM from the legs\").")
+          "does not (docs/engine.md, \"The CoM from the legs\"). The steps' set lets only the "
+          "steps take a faster observer's correction (engine.step_observer_ql; docs/engine.md, "
+          "\"Steps that take a faster correction\"); without reactive stepping it is the "
+          "legs' set.")
       .table({"engine parameters", "configuration", "1.0 N s at 4.0 s", "1.3 N s at 4.25 s"}, rows);
   return kExitOk;
 }

@@ -365,6 +365,11 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(std::regex_search(
       report,
       std::regex(
+          R"(\| `data/engine/mujoco_real_nao_steps.yaml` \| reactive \| no fall \| no fall \|)")))
+      << report;
+  EXPECT_TRUE(std::regex_search(
+      report,
+      std::regex(
           R"(\| `data/engine/mujoco_real_nao.yaml` \| reactive \| fell at [0-9.]+ s \| fell at [0-9.]+ s \|)")))
       << report;
 #endif

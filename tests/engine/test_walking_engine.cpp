@@ -808,3 +808,56 @@ TEST(WalkingEngine, SupportSoleTiltSeesTheRobotTippingNotTheTorsoBendingOverItsL
 
 }  // namespace
 }  // namespace rstep
+
+namespace rstep {
+namespace {
+
+TEST(WalkingEngine, TheStepObserverMovesStepsByTheFasterCorrectionAndLeavesAnUndisturbedWalk) {
+  // The slow observer of the MuJoCo sets (Ql = I) learns a push late; with
+  // engine.step_observer_ql the steps take the faster correction's extra part at once.
+  using experiments::WalkOptions;
+  EngineParameters slow;
+  slow.preview.ql = Eigen::Matrix3d::Identity();
+  EngineParameters fast = slow;
+  fast.step_observer_ql = {1.0, 1000.0, 1.0};
+  WalkOptions pushed;
+  pushed.duration = 6.0;
+  pushed.pushes = {sim::Push{sim::PushKind::kForce, 3.1, {-15.0, 0.0}, 0.1}};
+  // When the steps have moved back by 2 cm in all, after the push.
+  const auto moved_back_at = [&](const EngineParameters& parameters) {
+    auto walk = experiments::runLipmWalk(test::naoV5(), parameters, pushed);
+    EXPECT_TRUE(walk);
+    double sum = 0;
+    for (const auto& row : walk->rows) {
+      const EngineSignals& s = row.signals;
+      if (s.time < 3.1) continue;
+      for (int i = 0; i < s.modification_count; ++i) {
+        const AppliedModification& m = s.modifications[static_cast<std::size_t>(i)];
+        if (m.decided.axis == 0) sum += m.applied;
+      }
+      if (sum <= -0.02) return s.time;
+    }
+    return 1e9;
+  };
+  const double slow_time = moved_back_at(slow);
+  const double fast_time = moved_back_at(fast);
+  EXPECT_LT(fast_time, slow_time - 0.02)
+      << "slow " << slow_time << " s, fast " << fast_time << " s";
+  EXPECT_LT(fast_time, 3.2);
+
+  WalkOptions undisturbed;
+  undisturbed.duration = 10.0;
+  auto walk = experiments::runLipmWalk(test::naoV5(), fast, undisturbed);
+  ASSERT_TRUE(walk);
+  EXPECT_FALSE(walk->summary.fell);
+  EXPECT_EQ(walk->summary.modified_steps, 0);
+
+  EngineParameters refused = slow;
+  refused.step_observer_ql = {0.0, 1000.0, 1.0};
+  auto engine = WalkingEngine::create(test::naoV5(), refused);
+  ASSERT_FALSE(engine);
+  EXPECT_EQ(engine.error().parameter, "engine.step_observer_ql");
+}
+
+}  // namespace
+}  // namespace rstep

@@ -81,6 +81,15 @@ TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheVelocityFeedback) {
   expectNoAllocation(parameters);
 }
 
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheStepObserver) {
+  EngineParameters parameters;
+  parameters.preview.ql = Eigen::Matrix3d::Identity();
+  parameters.step_observer_ql = {1.0, 100.0, 1.0};
+  expectNoAllocation(parameters);
+  parameters.feedback = FeedbackStructure::kVelocity;  // with the velocity channel's gain
+  expectNoAllocation(parameters);
+}
+
 TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheCoMFromTheLegs) {
   // data/engine/mujoco_real_nao_legs.yaml's structure: the legs' CoM and its rate as the
   // velocity output.

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "../mujoco/mujoco_test_support.hpp"
+#include "rstep/experiments/mujoco_experiment.hpp"
 #include "rstep/experiments/mujoco_walk.hpp"
 
 namespace rstep::test {
@@ -143,6 +144,31 @@ TEST(PushRecovery, OnTheRealNaoTheLegsCoMLetsReactiveSteppingSaveItFromTheFront)
     EXPECT_TRUE(walk(*loaded, false).fell) << c.impulse << " N s at " << c.time << " s";
     EXPECT_TRUE(walk(tilt, true).fell) << c.impulse << " N s at " << c.time << " s";
   }
+}
+
+// With the legs' set, reactive stepping makes the pendulum of experiment D worse: its steps act
+// on the slow observer's late, small errors. The same set with engine.step_observer_ql
+// (mujoco_real_nao_steps.yaml) offers the steps a faster correction: the falls drop to what the
+// robot without reactive stepping has (docs/engine.md, "Steps that take a faster correction").
+TEST(PushRecovery, OnTheRealNaoStepsThatTakeAFasterCorrectionNoLongerWorsenThePendulum) {
+  const auto falls = [](const char* file) {
+    auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) + file);
+    EXPECT_TRUE(loaded) << loaded.error().message();
+    ex::TrialExperimentOptions o;
+    o.experiment = ex::TrialExperiment::kPendulum;
+    o.pendulum_momentum = 0.9;
+    o.trials = 10;
+    o.jobs = 2;
+    o.profile = mujoco::RobotProfile::kRealNao;
+    o.configurations = ex::parseConfigurations("reactive", "configurations").value();
+    auto result = ex::runTrialExperiment(naoV5(), *loaded, o);
+    EXPECT_TRUE(result) << result.error().message();
+    return result ? result->outcomes[0].falls : -1;
+  };
+  const int legs = falls("/data/engine/mujoco_real_nao_legs.yaml");
+  const int steps = falls("/data/engine/mujoco_real_nao_steps.yaml");
+  EXPECT_GE(legs, 6);
+  EXPECT_LE(steps, 4);
 }
 
 }  // namespace

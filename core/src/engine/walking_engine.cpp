@@ -126,6 +126,11 @@ struct WalkingEngine::Impl {
   DelayCompensation delay;  // the observer's corrections since the sensors' frame
   // feedback = authors: this frame's share of the CoM correction that steps absorbed.
   std::array<Eigen::Vector3d, 2> absorbed{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  // engine.step_observer_ql: L_step - L (and for the velocity channel), what the faster
+  // correction adds; only steps take it.
+  bool step_observer = false;
+  Eigen::Matrix<double, 3, 2> l_step = Eigen::Matrix<double, 3, 2>::Zero();
+  Eigen::Matrix3d l_step_velocity = Eigen::Matrix3d::Zero();
   FallCause fallen = FallCause::kNone;  // latched by the fall guard until reset()
   struct StepSum {
     std::int64_t id = -1;
@@ -207,11 +212,22 @@ struct WalkingEngine::Impl {
                             double amount) const noexcept;
   /// e = L (y - Cm xh) of this frame from the CoM and/or the ZMP channel (zero without y).
   [[nodiscard]] std::array<Eigen::Vector3d, 2> innovationCorrections(
-      const std::array<AxisMeasurement, 2>* measurement, bool use_com, bool use_zmp) const noexcept;
+      const std::array<AxisMeasurement, 2>* measurement, bool use_com,
+      bool use_zmp) const noexcept {
+    return innovationCorrections(measurement, use_com, use_zmp, controller.gains().l,
+                                 controller.gains().l_velocity);
+  }
+  /// The same with other observer gains (of the CoM and ZMP, and with the velocity channel).
+  [[nodiscard]] std::array<Eigen::Vector3d, 2> innovationCorrections(
+      const std::array<AxisMeasurement, 2>* measurement, bool use_com, bool use_zmp,
+      const Eigen::Matrix<double, 3, 2>& l, const Eigen::Matrix3d& l_velocity) const noexcept;
   void setVetoes(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept;
   /// FeedbackStructure::kAuthors: Algorithm 1 on the CoM channel's e_com; the absorbed share of
   /// it into the observer.
   void authorsStepAdjustment(int count, const std::array<Eigen::Vector3d, 2>& e_com) noexcept;
+  /// Algorithm 1 on a correction e the observer did not apply; the share a step absorbed enters
+  /// the observer (the authors' structure, engine.step_observer_ql).
+  void stepsAbsorb(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept;
   /// Moves the plan (clamped to its limits) by the decided amounts, keeps the buffer equal to
   /// it, and publishes the modifications.
   void applyDecision(const Decision& decision) noexcept;
@@ -262,10 +278,30 @@ std::optional<Error> WalkingEngine::initialize(const RobotDescription& descripti
   if (balance) {
     if (auto e = balance->initialize(parameters)) return e;
   }
+  // The step decisions' faster observer gain (engine.step_observer_ql): all weights > 0 or off.
+  const Eigen::Vector3d& ql_step = parameters.step_observer_ql;
+  std::optional<PreviewGains> step_gains;
+  if (ql_step.any()) {
+    const Error refused{"engine.step_observer_ql",
+                        "[" + formatValue(ql_step(0)) + ", " + formatValue(ql_step(1)) + ", " +
+                            formatValue(ql_step(2)) + "]",
+                        "must be all 0 (off) or all > 0 (a solvable observer DARE)"};
+    if (ql_step.minCoeff() <= 0) return refused;
+    PreviewParameters fast = parameters.preview;
+    fast.ql = ql_step.asDiagonal();
+    auto gains = computePreviewGains(fast);
+    if (!gains) return refused;
+    step_gains = std::move(gains).value();
+  }
   impl_ = std::make_unique<Impl>(parameters, std::move(*kinematics), std::move(*plan),
                                  std::move(*zmp), std::move(*controller), std::move(*swing),
                                  std::move(*orientation), std::move(*sensors));
   impl_->balance = std::move(balance);
+  if (step_gains) {
+    impl_->step_observer = true;
+    impl_->l_step = step_gains->l - impl_->controller.gains().l;
+    impl_->l_step_velocity = step_gains->l_velocity - impl_->controller.gains().l_velocity;
+  }
   reset();
   return std::nullopt;
 }
@@ -524,7 +560,8 @@ bool WalkingEngine::Impl::ikVeto(const Footstep& landing, const Footstep& suppor
 }
 
 std::array<Eigen::Vector3d, 2> WalkingEngine::Impl::innovationCorrections(
-    const std::array<AxisMeasurement, 2>* measurement, bool use_com, bool use_zmp) const noexcept {
+    const std::array<AxisMeasurement, 2>* measurement, bool use_com, bool use_zmp,
+    const Eigen::Matrix<double, 3, 2>& l, const Eigen::Matrix3d& l_velocity) const noexcept {
   // e = L (y - Cm xh[k]) (8) of this frame, from the channels asked for.
   std::array<Eigen::Vector3d, 2> e{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   if (measurement == nullptr) return e;
@@ -534,11 +571,11 @@ std::array<Eigen::Vector3d, 2> WalkingEngine::Impl::innovationCorrections(
     if (y.has_velocity) {
       const Eigen::Vector3d innovation{use_com ? y.com - xh(0) : 0.0, y.com_velocity - xh(1),
                                        use_zmp ? y.zmp - xh(2) : 0.0};
-      e[static_cast<std::size_t>(axis)] = controller.gains().l_velocity * innovation;
+      e[static_cast<std::size_t>(axis)] = l_velocity * innovation;
       continue;
     }
     const Eigen::Vector2d innovation{use_com ? y.com - xh(0) : 0.0, use_zmp ? y.zmp - xh(2) : 0.0};
-    e[static_cast<std::size_t>(axis)] = controller.gains().l * innovation;
+    e[static_cast<std::size_t>(axis)] = l * innovation;
   }
   return e;
 }
@@ -620,9 +657,16 @@ void WalkingEngine::Impl::adjustToCapturePoint(
 
 void WalkingEngine::Impl::authorsStepAdjustment(
     int count, const std::array<Eigen::Vector3d, 2>& e_com) noexcept {
-  // Algorithm 1 on the CoM channel's correction alone (the controller ran without steps). What
-  // a step absorbed enters the observer: Theorem 1's premise, the state corrected by the share
-  // of e whose effect the shifted reference cancels; the rest of the CoM error is dropped.
+  // Algorithm 1 on the CoM channel's correction alone (the controller ran without steps); the
+  // rest of the CoM error is dropped.
+  stepsAbsorb(count, e_com);
+}
+
+void WalkingEngine::Impl::stepsAbsorb(int count,
+                                      const std::array<Eigen::Vector3d, 2>& e_com) noexcept {
+  // Algorithm 1 on a correction the observer has not applied. What a step absorbed enters the
+  // observer: Theorem 1's premise, the state corrected by the share of e whose effect the
+  // shifted reference cancels.
   setVetoes(count, e_com);
   const Decision decision = controller.modifier().decide(
       controller_frame.axes[0].frame, e_com,
@@ -651,7 +695,8 @@ void WalkingEngine::Impl::applyOwnDecision(const Decision& decision) noexcept {
 }
 
 void WalkingEngine::Impl::applyDecision(const Decision& decision) noexcept {
-  for (int i = 0; i < decision.count; ++i) {
+  const int room = static_cast<int>(signals.modifications.size()) - signals.modification_count;
+  for (int i = 0; i < std::min(decision.count, room); ++i) {
     const Modification& m = decision.items[static_cast<std::size_t>(i)];
     const ModificationResult result = plan.applyModification(m.step_id, m.axis, m.amount);
     const double applied = result.applied ? result.amount : 0.0;
@@ -857,6 +902,11 @@ void WalkingEngine::Impl::control(FrameScratch& s) noexcept {
   const bool authors = p.feedback == FeedbackStructure::kAuthors;
   // The step adjustment's error: the paper's e (both channels), the authors' CoM channel.
   const std::array<Eigen::Vector3d, 2> e_step = innovationCorrections(y, true, !authors);
+  // engine.step_observer_ql: what the faster correction adds, offered to the steps alone.
+  const bool fast_steps = step_observer && algorithm1() && !authors && y != nullptr;
+  // Sagittal only: laterally the walk's own sway at every support exchange would move steps.
+  std::array<Eigen::Vector3d, 2> e_fast{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  if (fast_steps) e_fast[0] = innovationCorrections(y, true, true, l_step, l_step_velocity)[0];
   absorbed = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   if (authors && y != nullptr) {
     // The observer sees only the scaled ZMP error (its CoM input is its own estimate).
@@ -876,6 +926,7 @@ void WalkingEngine::Impl::control(FrameScratch& s) noexcept {
   signals.modification_count = 0;
   last_amount.setZero();
   applyDecision(controller_frame.decision);
+  if (fast_steps) stepsAbsorb(count, e_fast);
   if (p.modifier.enabled && y != nullptr) {
     if (p.step_adjustment == StepAdjustment::kCapturePoint) {
       adjustToCapturePoint(count, e_step);

@@ -156,6 +156,12 @@ struct EngineParameters {
   /// feedback = authors: the share of the ZMP error fed to the observer, [0, 1] (the authors'
   /// robot: 0.25).
   double authors_zmp_ratio = 0.25;
+  /// Observer weights Ql (diagonal) of a faster correction that only steps take (an rstep
+  /// addition, docs/engine.md): each frame Algorithm 1 also offers the steps what this
+  /// observer's gain would add to the sagittal (x) correction, (L_step - L) (y - Cm xh), and
+  /// the share a step absorbed enters the observer (as in the authors' structure). 0: off (the
+  /// paper).
+  Eigen::Vector3d step_observer_ql = Eigen::Vector3d::Zero();
   FallParameters fall;  ///< the fall guard
   /// Apply the orientation controller (section V-C). false: feet planned as if upright.
   bool orientation_control = true;
@@ -239,6 +245,10 @@ void visit(EngineParameters& p, V& v) {
     v.number({"authors_zmp_ratio", "", Range::closed(0, 1),
               "feedback: authors: the share of the ZMP error fed to the observer"},
              p.authors_zmp_ratio);
+    v.numbers({"step_observer_ql", "", Range::nonNegative(),
+               "observer weights (diagonal) of a faster sagittal correction that only steps "
+               "take; 0: off (rstep)"},
+              numbersOf(p.step_observer_ql));
     v.integer({"com_iterations", "passes", Range::closed(1, 10),
                "forward/inverse kinematics passes per frame for the CoM conversion"},
               p.com_iterations);
@@ -339,7 +349,9 @@ struct EngineSignals {
   double torso_yaw = 0;                                         ///< [rad]
   Eigen::Vector3d com_in_torso = Eigen::Vector3d::Zero();       ///< ch_R of the command [m]
 
-  std::array<AppliedModification, 2> modifications{};  ///< this frame's (count below)
+  /// This frame's (count below): at most one per axis from each of its two decisions (the
+  /// controller's, and the steps-only one of engine.step_observer_ql).
+  std::array<AppliedModification, 4> modifications{};
   int modification_count = 0;
   std::int64_t modified_steps = 0;  ///< steps moved by >= modified_step_threshold since reset()
   std::array<std::uint8_t, kSideCount> clamped_joints{};  ///< LegIkResult::clamped per side
