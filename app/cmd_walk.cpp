@@ -444,11 +444,10 @@ Expected<std::function<std::optional<Error>(mujoco::SimulationOptions&)>> modelF
     const std::string& file, mujoco::RobotProfile profile) {
   using Override = std::function<std::optional<Error>(mujoco::SimulationOptions&)>;
   if (file.empty()) return Override{};
-  if (auto checked = config::loadMujocoOptions(file, mujoco::profileOptions(profile)); !checked) {
-    return checked.error();
-  }
   auto applied = config::mujocoOptionsOverride(file);
   if (!applied) return applied.error();
+  mujoco::SimulationOptions checked = mujoco::profileOptions(profile);
+  if (auto e = (*applied)(checked)) return *e;
   return Override(std::move(applied).value());
 }
 #endif

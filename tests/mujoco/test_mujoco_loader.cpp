@@ -31,7 +31,8 @@ TEST(MujocoLoader, RefusesBadValuesAndUnknownKeysNamingTheKeyAndItsLine) {
   ASSERT_FALSE(range);
   EXPECT_EQ(range.error().parameter, "mujoco.kp");
   EXPECT_NE(range.error().value.find("-3"), std::string::npos);
-  EXPECT_NE(range.error().value.find("m.yaml line 2"), std::string::npos) << range.error().message();
+  EXPECT_NE(range.error().value.find("m.yaml line 2"), std::string::npos)
+      << range.error().message();
 
   auto unknown = config::parseMujocoOptions("mujoco:\n  kpp: 3\n", base, "m.yaml");
   ASSERT_FALSE(unknown);

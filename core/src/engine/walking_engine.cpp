@@ -124,7 +124,7 @@ struct WalkingEngine::Impl {
   std::int64_t swing_step_id = -1;                        // entry whose swing `swing` carries out
   Eigen::Vector2d last_amount = Eigen::Vector2d::Zero();  // probe for the vetoes
   DelayCompensation delay;  // the observer's corrections since the sensors' frame
-  // feedback = authors: this frame's share of the CoM correction that steps absorbed.
+  // This frame's share of a correction that steps absorbed (stepsAbsorb).
   std::array<Eigen::Vector3d, 2> absorbed{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   // engine.step_observer_ql: L_step - L (and for the velocity channel), what the faster
   // correction adds; only steps take it.
@@ -222,11 +222,9 @@ struct WalkingEngine::Impl {
       const std::array<AxisMeasurement, 2>* measurement, bool use_com, bool use_zmp,
       const Eigen::Matrix<double, 3, 2>& l, const Eigen::Matrix3d& l_velocity) const noexcept;
   void setVetoes(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept;
-  /// FeedbackStructure::kAuthors: Algorithm 1 on the CoM channel's e_com; the absorbed share of
-  /// it into the observer.
-  void authorsStepAdjustment(int count, const std::array<Eigen::Vector3d, 2>& e_com) noexcept;
   /// Algorithm 1 on a correction e the observer did not apply; the share a step absorbed enters
-  /// the observer (the authors' structure, engine.step_observer_ql).
+  /// the observer, the rest is dropped (FeedbackStructure::kAuthors on the CoM channel's e,
+  /// engine.step_observer_ql on the faster correction's extra part).
   void stepsAbsorb(int count, const std::array<Eigen::Vector3d, 2>& e) noexcept;
   /// Moves the plan (clamped to its limits) by the decided amounts, keeps the buffer equal to
   /// it, and publishes the modifications.
@@ -655,13 +653,6 @@ void WalkingEngine::Impl::adjustToCapturePoint(
   applyOwnDecision(decision);
 }
 
-void WalkingEngine::Impl::authorsStepAdjustment(
-    int count, const std::array<Eigen::Vector3d, 2>& e_com) noexcept {
-  // Algorithm 1 on the CoM channel's correction alone (the controller ran without steps); the
-  // rest of the CoM error is dropped.
-  stepsAbsorb(count, e_com);
-}
-
 void WalkingEngine::Impl::stepsAbsorb(int count,
                                       const std::array<Eigen::Vector3d, 2>& e_com) noexcept {
   // Algorithm 1 on a correction the observer has not applied. What a step absorbed enters the
@@ -931,7 +922,7 @@ void WalkingEngine::Impl::control(FrameScratch& s) noexcept {
     if (p.step_adjustment == StepAdjustment::kCapturePoint) {
       adjustToCapturePoint(count, e_step);
     } else if (authors) {
-      authorsStepAdjustment(count, e_step);
+      stepsAbsorb(count, e_step);  // the controller ran without steps
     }
   }
 }
