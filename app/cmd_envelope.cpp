@@ -171,16 +171,18 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
                 "--out = " + out.string() + ": must be a directory rstep can create: it is a file",
                 kExitFailure);
   }
-  const int per = options.directions * options.phases;
+  const int per = options.directions * options.phases * options.seeds;
   const std::size_t nc = options.configurations.size();
   if (root) {
-    std::fprintf(stderr,
-                 "envelope (%s): %zu configurations x %d directions x %d phases = %zu cells, "
-                 "impulse up to %g N s in steps of <= %g N s, %d job%s x %d process%s\n",
-                 plant.name.c_str(), nc, options.directions, options.phases, nc * per,
-                 options.impulse_max, options.resolution, options.jobs,
-                 options.jobs == 1 ? "" : "s", ex::ProcessGroup::size(),
-                 ex::ProcessGroup::size() == 1 ? "" : "es");
+    std::fprintf(
+        stderr,
+        "envelope (%s): %zu configurations x %d directions x %d phases%s = %zu cells, "
+        "impulse up to %g N s in steps of <= %g N s, %d job%s x %d process%s\n",
+        plant.name.c_str(), nc, options.directions, options.phases,
+        options.seeds == 1 ? "" : (" x " + std::to_string(options.seeds) + " seeds").c_str(),
+        nc * per, options.impulse_max, options.resolution, options.jobs,
+        options.jobs == 1 ? "" : "s", ex::ProcessGroup::size(),
+        ex::ProcessGroup::size() == 1 ? "" : "es");
   }
   EnvelopeBar bar;
   auto result = ex::runEnvelope(plant, options, [&bar, root](const ex::EnvelopeProgressState& p) {
@@ -256,6 +258,9 @@ Command addEnvelopeCommand(CLI::App& experiment) {
       ->capture_default_str();
   app->add_option("--settle", o.settle, "walked after the pulse's end (s)")->capture_default_str();
   app->add_option("--seed", o.seed, "seed of the cells' sensor noise")->capture_default_str();
+  app->add_option("--seeds", o.seeds,
+                  "noise realisations per cell, [1, 100]; a cell's threshold is their median")
+      ->capture_default_str();
   app->add_option("--jobs", o.jobs, "threads, [1, 64]; the results do not depend on it")
       ->capture_default_str();
   app->add_option("--scan", o.scan_cells,

@@ -98,6 +98,8 @@ TEST(EnvelopeOptions, BadValuesAreRefusedNamingTheFlag) {
   EXPECT_EQ(refused([](ex::EnvelopeOptions& o) { o.time = -1; }), "--time");
   EXPECT_EQ(refused([](ex::EnvelopeOptions& o) { o.jobs = 0; }), "--jobs");
   EXPECT_EQ(refused([](ex::EnvelopeOptions& o) { o.scan_cells = 81; }), "--scan");
+  EXPECT_EQ(refused([](ex::EnvelopeOptions& o) { o.seeds = 0; }), "--seeds");
+  EXPECT_EQ(refused([](ex::EnvelopeOptions& o) { o.seeds = 101; }), "--seeds");
   ex::EnvelopeOptions coarse;
   coarse.resolution = 7;
   EXPECT_NE(ex::validate(coarse)->message().find("coarser than the range"), std::string::npos);
@@ -261,6 +263,67 @@ TEST(EnvelopeCampaign, TheDenseScanFindsSurvivalThatIsNotMonotone) {
   EXPECT_NE(ex::envelopeJson(*islands).find("\"non_monotone_cells\": 6"), std::string::npos);
 }
 
+// The synthetic robot with noise: each seed moves its threshold by 0, 0.1, ..., 0.4 N s.
+double seedShift(std::uint64_t seed) { return 0.1 * static_cast<double>(seed % 5); }
+
+ex::EnvelopePlant noisyPlant() {
+  ex::EnvelopePlant plant = syntheticPlant(nullptr);
+  plant.walk = [inner = plant.walk](const ex::EnvelopeWalk& w) {
+    ex::EnvelopeWalk shifted = w;
+    shifted.impulse = w.impulse - seedShift(w.seed);
+    return inner(shifted);
+  };
+  return plant;
+}
+
+TEST(EnvelopeCampaign, ACellsThresholdIsTheMedianOfItsNoiseRealisations) {
+  ex::EnvelopeOptions o = smallCampaign();
+  auto single = ex::runEnvelope(noisyPlant(), o);
+  o.seeds = 3;
+  auto repeated = ex::runEnvelope(noisyPlant(), o);
+  ASSERT_TRUE(single && repeated);
+  ASSERT_EQ(repeated->cells.size(), 3u * single->cells.size());
+  std::map<std::uint64_t, int> seen;
+  for (int c = 0; c < 2; ++c) {
+    for (int d = 0; d < o.directions; ++d) {
+      for (int p = 0; p < o.phases; ++p) {
+        // The first realisation is the single-seed campaign's cell.
+        const ex::EnvelopeCell& first = repeated->cell(c, d, p, 0);
+        EXPECT_EQ(first.seed, single->cell(c, d, p).seed);
+        EXPECT_DOUBLE_EQ(first.search.threshold, single->cell(c, d, p).search.threshold);
+        std::vector<double> thresholds;
+        for (int r = 0; r < 3; ++r) {
+          const ex::EnvelopeCell& cell = repeated->cell(c, d, p, r);
+          EXPECT_EQ(cell.realisation, r);
+          EXPECT_EQ(cell.phase, p);
+          if (c == 0) ++seen[cell.seed];
+          // Every configuration walks the same noise.
+          EXPECT_EQ(cell.seed, repeated->cell(1, d, p, r).seed);
+          ex::EnvelopeWalk w;
+          w.configuration = repeated->options.configurations[static_cast<std::size_t>(c)];
+          w.azimuth_deg = cell.azimuth_deg;
+          w.push_time = cell.push_time;
+          const double truth = syntheticThreshold(w) + seedShift(cell.seed);
+          EXPECT_LE(cell.search.threshold, truth + 1e-12);
+          EXPECT_GT(cell.search.threshold + cell.search.step, truth);
+          thresholds.push_back(cell.search.threshold);
+        }
+        std::sort(thresholds.begin(), thresholds.end());
+        EXPECT_DOUBLE_EQ(repeated->threshold(c, d, p), thresholds[1]);
+      }
+    }
+  }
+  EXPECT_EQ(seen.size(), 3u * 4u * 3u);  // a seed of its own for every search of a configuration
+  const auto summaries = ex::directionSummaries(*repeated, 0);
+  ASSERT_EQ(summaries[1].thresholds.size(), 3u);  // one per phase
+  EXPECT_DOUBLE_EQ(summaries[1].thresholds[2], repeated->threshold(0, 1, 2));
+  EXPECT_EQ(lines(ex::envelopeCsv(*repeated)).size(), 1u + 72u);
+  EXPECT_DOUBLE_EQ(parseJson(ex::envelopeJson(*repeated))["seeds"].number, 3.0);
+  EXPECT_NE(ex::envelopeMarkdown(*repeated, true).find("3 realisations of the sensor noise"),
+            std::string::npos);
+  EXPECT_EQ(ex::envelopeMarkdown(*single, true).find("realisations"), std::string::npos);
+}
+
 TEST(EnvelopeCampaign, OutputsHoldEveryCellAndTheRatio) {
   auto result = ex::runEnvelope(syntheticPlant(nullptr), smallCampaign());
   ASSERT_TRUE(result);
@@ -268,7 +331,7 @@ TEST(EnvelopeCampaign, OutputsHoldEveryCellAndTheRatio) {
   ASSERT_EQ(csv.size(), 1u + 24u);
   EXPECT_EQ(csv[0],
             "configuration,azimuth_deg,phase,push_time_s,support_foot,support_phase,"
-            "step_fraction,threshold_ns,censored,walks");
+            "step_fraction,threshold_ns,censored,walks,realisation,seed");
   EXPECT_EQ(csv[1].rfind("reactive,0,0,4,left,double,0,", 0), 0u) << csv[1];
   const Json json = parseJson(ex::envelopeJson(*result));
   EXPECT_EQ(json["plant"].string, "synthetic");

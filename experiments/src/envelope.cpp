@@ -162,6 +162,9 @@ std::optional<Error> validate(const EnvelopeOptions& o) {
   if (o.jobs < 1 || o.jobs > 64) {
     return valueError("--jobs", o.jobs, "must be an integer in [1, 64] (threads)");
   }
+  if (o.seeds < 1 || o.seeds > 100) {
+    return valueError("--seeds", o.seeds, "must be an integer in [1, 100] (realisations per cell)");
+  }
   const int cells = o.directions * o.phases;
   if (o.scan_cells < 0 || o.scan_cells > cells) {
     return valueError("--scan", o.scan_cells,
@@ -194,9 +197,28 @@ double EnvelopeScan::firstFall() const {
   return kNaN;
 }
 
-const EnvelopeCell& EnvelopeResult::cell(int configuration, int direction, int phase) const {
-  return cells[static_cast<std::size_t>(
-      (configuration * options.directions + direction) * options.phases + phase)];
+namespace {
+
+// Cells are stored by (configuration, direction, phase, realisation).
+std::size_t cellIndex(const EnvelopeOptions& o, int configuration, int direction, int phase,
+                      int realisation) {
+  return static_cast<std::size_t>(
+      ((configuration * o.directions + direction) * o.phases + phase) * o.seeds + realisation);
+}
+
+}  // namespace
+
+const EnvelopeCell& EnvelopeResult::cell(int configuration, int direction, int phase,
+                                         int realisation) const {
+  return cells[cellIndex(options, configuration, direction, phase, realisation)];
+}
+
+double EnvelopeResult::threshold(int configuration, int direction, int phase) const {
+  std::vector<double> values;
+  for (int r = 0; r < options.seeds; ++r) {
+    values.push_back(cell(configuration, direction, phase, r).search.threshold);
+  }
+  return median(values);
 }
 
 namespace {
@@ -224,7 +246,8 @@ GaitPhase gaitPhaseAt(const std::vector<Footstep>& footsteps, double t, double d
   return {};
 }
 
-// Which cells are scanned: per configuration, `count` cells spread evenly over its cells.
+// Which cells are scanned: per configuration, `count` cells spread evenly over its cells (their
+// first realisation).
 std::vector<int> scannedCells(const EnvelopeOptions& o, int configuration) {
   std::vector<int> cells;
   const int per = o.directions * o.phases;
@@ -234,7 +257,7 @@ std::vector<int> scannedCells(const EnvelopeOptions& o, int configuration) {
     const int i = static_cast<int>((static_cast<long long>(k) * per) / o.scan_cells);
     const int d = i / o.phases;
     const int p = o.scan_cells <= o.directions ? (i % o.phases + k) % o.phases : i % o.phases;
-    cells.push_back(configuration * per + d * o.phases + p);
+    cells.push_back(static_cast<int>(cellIndex(o, configuration, d, p, 0)));
   }
   return cells;
 }
@@ -256,7 +279,7 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
   EnvelopeOptions& o = result.options;
   if (o.configurations.empty()) o.configurations = defaultEnvelopeConfigurations();
   const int nc = static_cast<int>(o.configurations.size());
-  const int per = o.directions * o.phases;
+  const int per = o.directions * o.phases * o.seeds;
   result.stride = 2.0 * plant.step_duration;
   // Every walk lasts as long (the latest push's end + settle), so that the phase does not
   // change how long the robot has to fall.
@@ -268,15 +291,18 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
   for (int c = 0; c < nc; ++c) {
     for (int d = 0; d < o.directions; ++d) {
       for (int p = 0; p < o.phases; ++p) {
-        EnvelopeCell& cell =
-            result.cells[static_cast<std::size_t>((c * o.directions + d) * o.phases + p)];
-        cell.configuration = c;
-        cell.direction = d;
-        cell.phase = p;
-        cell.azimuth_deg = 360.0 * d / o.directions;
-        cell.push_time = o.time + result.stride * p / o.phases;
-        // The same for every configuration: they are compared on the same noise.
-        cell.seed = derivedSeed(o.seed, static_cast<std::uint64_t>(d * o.phases + p));
+        for (int r = 0; r < o.seeds; ++r) {
+          EnvelopeCell& cell = result.cells[cellIndex(o, c, d, p, r)];
+          cell.configuration = c;
+          cell.direction = d;
+          cell.phase = p;
+          cell.realisation = r;
+          cell.azimuth_deg = 360.0 * d / o.directions;
+          cell.push_time = o.time + result.stride * p / o.phases;
+          // The same for every configuration: they are compared on the same noise.
+          cell.seed = derivedSeed(
+              o.seed, static_cast<std::uint64_t>((r * o.directions + d) * o.phases + p));
+        }
       }
     }
   }
@@ -408,11 +434,12 @@ Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeO
       std::string flags, fraction;
       in >> flags >> fraction;
       for (int d = 0; d < o.directions; ++d) {
-        EnvelopeCell& cell =
-            result.cells[static_cast<std::size_t>((c * o.directions + d) * o.phases + p)];
-        cell.support = flags.size() > 1 && flags[1] == 'R' ? Side::kRight : Side::kLeft;
-        cell.single_support = flags.size() > 2 && flags[2] == 'S';
-        cell.step_fraction = std::strtod(fraction.c_str(), nullptr);
+        for (int r = 0; r < o.seeds; ++r) {
+          EnvelopeCell& cell = result.cells[cellIndex(o, c, d, p, r)];
+          cell.support = flags.size() > 1 && flags[1] == 'R' ? Side::kRight : Side::kLeft;
+          cell.single_support = flags.size() > 2 && flags[2] == 'S';
+          cell.step_fraction = std::strtod(fraction.c_str(), nullptr);
+        }
       }
     }
   }
@@ -449,7 +476,7 @@ std::vector<DirectionSummary> directionSummaries(const EnvelopeResult& result, i
     DirectionSummary s;
     s.azimuth_deg = 360.0 * d / o.directions;
     for (int p = 0; p < o.phases; ++p) {
-      s.thresholds.push_back(result.cell(configuration, d, p).search.threshold);
+      s.thresholds.push_back(result.threshold(configuration, d, p));
     }
     s.median = median(s.thresholds);
     s.min = *std::min_element(s.thresholds.begin(), s.thresholds.end());
@@ -464,7 +491,7 @@ std::vector<DirectionSummary> directionSummaries(const EnvelopeResult& result, i
 std::string envelopeCsv(const EnvelopeResult& result) {
   std::string text =
       "configuration,azimuth_deg,phase,push_time_s,support_foot,support_phase,step_fraction,"
-      "threshold_ns,censored,walks\n";
+      "threshold_ns,censored,walks,realisation,seed\n";
   for (const EnvelopeCell& c : result.cells) {
     const std::string fields[] = {
         result.options.configurations[static_cast<std::size_t>(c.configuration)].name,
@@ -476,7 +503,9 @@ std::string envelopeCsv(const EnvelopeResult& result) {
         csvNumber(c.step_fraction),
         formatExact(c.search.threshold),
         c.search.censored ? "1" : "0",
-        std::to_string(c.search.walks)};
+        std::to_string(c.search.walks),
+        std::to_string(c.realisation),
+        std::to_string(c.seed)};
     for (std::size_t i = 0; i < std::size(fields); ++i) text += (i ? "," : "") + fields[i];
     text += "\n";
   }
@@ -534,6 +563,7 @@ std::string envelopeJson(const EnvelopeResult& result) {
       .add("settle", o.settle)
       .add("walk_duration", result.walk_duration)
       .add("seed", static_cast<double>(o.seed))
+      .add("seeds", static_cast<double>(o.seeds))
       .add("walks", static_cast<double>(result.walks))
       .add("scanned_cells", static_cast<double>(result.scans.size()))
       .add("non_monotone_cells", static_cast<double>(non_monotone))
@@ -582,8 +612,9 @@ void addEnvelopeTable(MarkdownReport& md, const EnvelopeResult& result) {
   std::vector<double> medians;
   for (std::size_t c = 0; c < nc; ++c) {
     std::vector<double> values;
-    for (const EnvelopeCell& cell : result.cells) {
-      if (cell.configuration == static_cast<int>(c)) values.push_back(cell.search.threshold);
+    for (int d = 0; d < o.directions; ++d) {
+      for (int p = 0; p < o.phases; ++p)
+        values.push_back(result.threshold(static_cast<int>(c), d, p));
     }
     medians.push_back(median(values));
     all.push_back(fixed(medians.back(), 2));
@@ -602,10 +633,10 @@ void addEnvelopeTable(MarkdownReport& md, const EnvelopeResult& result) {
     int better = 0, worse = 0, same = 0;
     for (int d = 0; d < o.directions; ++d) {
       for (int p = 0; p < o.phases; ++p) {
-        const ThresholdSearch& a = result.cell(static_cast<int>(c), d, p).search;
-        const double b = result.cell(static_cast<int>(*base), d, p).search.threshold;
-        const double tie = 0.5 * a.step;
-        (a.threshold > b + tie ? better : (a.threshold < b - tie ? worse : same))++;
+        const double a = result.threshold(static_cast<int>(c), d, p);
+        const double b = result.threshold(static_cast<int>(*base), d, p);
+        const double tie = 0.5 * result.cell(static_cast<int>(c), d, p).search.step;
+        (a > b + tie ? better : (a < b - tie ? worse : same))++;
       }
     }
     md.paragraph(
@@ -634,7 +665,12 @@ std::string envelopeMarkdown(const EnvelopeResult& result, bool plots_rendered) 
       o.directions, o.phases, result.stride, o.time, result.walk_duration, o.settle,
       o.impulse_max / impulseGridSize(o.impulse_max, o.resolution), o.impulse_max, o.impulse_max,
       result.walks, static_cast<unsigned long long>(o.seed), o.parameters_source.c_str());
-  md.paragraph(setup);
+  std::string text = setup;
+  if (o.seeds > 1) {
+    text += " Every cell was walked with " + std::to_string(o.seeds) +
+            " realisations of the sensor noise (--seeds); its threshold is their median.";
+  }
+  md.paragraph(text);
 
   addEnvelopeTable(md, result);
   if (plots_rendered) {
@@ -742,7 +778,7 @@ std::pair<std::string, std::string> heatMap(const EnvelopeResult& result, int co
     for (int p = 0; p < o.phases; ++p) {
       const EnvelopeCell& c = result.cell(configuration, d, p);
       data += formatExact(c.push_time) + " " + formatExact(c.azimuth_deg) + " " +
-              formatExact(c.search.threshold) + "\n";
+              formatExact(result.threshold(configuration, d, p)) + "\n";
     }
     data += "\n";
   }

@@ -163,7 +163,7 @@ std::vector<ex::EngineConfiguration> configurationsFrom(const py::object& config
 py::dict envelope(const std::string& plant_name, const Eigen::Vector3d& speed,
                   const py::object& configurations, int directions, int phases, double time,
                   double push_duration, double impulse_max, double resolution, double settle,
-                  std::uint64_t seed, int jobs, int scan, const py::object& robot,
+                  std::uint64_t seed, int seeds, int jobs, int scan, const py::object& robot,
                   const py::object& parameters, int delay, double com_noise, double zmp_noise,
                   std::optional<double> gyro_noise, const std::string& profile) {
   const bool mujoco = mujocoPlant(plant_name);
@@ -177,6 +177,7 @@ py::dict envelope(const std::string& plant_name, const Eigen::Vector3d& speed,
   options.resolution = resolution;
   options.settle = settle;
   options.seed = seed;
+  options.seeds = seeds;
   options.jobs = jobs;
   options.scan_cells = scan;
   options.parameters_source = "the Python module's parameters";
@@ -223,6 +224,8 @@ py::dict envelope(const std::string& plant_name, const Eigen::Vector3d& speed,
     d["threshold"] = c.search.threshold;
     d["censored"] = c.search.censored;
     d["walks"] = c.search.walks;
+    d["realisation"] = c.realisation;
+    d["seed"] = c.seed;
     cells.append(d);
   }
   out["cells"] = cells;
@@ -366,12 +369,13 @@ void bindExperiments(py::module_& m) {
         py::arg("speed") = Eigen::Vector3d(0.1, 0.0, 0.0), py::arg("configurations") = py::none(),
         py::arg("directions") = 8, py::arg("phases") = 10, py::arg("time") = 4.0,
         py::arg("push_duration") = 0.1, py::arg("impulse_max") = 6.0, py::arg("resolution") = 0.05,
-        py::arg("settle") = 3.0, py::arg("seed") = 1, py::arg("jobs") = 1, py::arg("scan") = 0,
-        py::arg("robot") = py::none(), py::arg("parameters") = py::none(), py::arg("delay") = 0,
-        py::arg("com_noise") = 0.0, py::arg("zmp_noise") = 0.0, py::arg("gyro_noise") = py::none(),
-        py::arg("profile") = "stiff",
+        py::arg("settle") = 3.0, py::arg("seed") = 1, py::arg("seeds") = 1, py::arg("jobs") = 1,
+        py::arg("scan") = 0, py::arg("robot") = py::none(), py::arg("parameters") = py::none(),
+        py::arg("delay") = 0, py::arg("com_noise") = 0.0, py::arg("zmp_noise") = 0.0,
+        py::arg("gyro_noise") = py::none(), py::arg("profile") = "stiff",
         "`rstep experiment envelope`: the threshold impulse of every (configuration, direction, "
-        "phase) cell. Returns envelope.json as a dict, with 'cells'.");
+        "phase) cell, the median over `seeds` noise realisations. Returns envelope.json as a "
+        "dict, with 'cells' (one per search).");
 #ifdef RSTEP_HAVE_MUJOCO
   m.def("experiment", &experiment, py::arg("name"), py::arg("trials") = py::none(),
         py::arg("seed") = 1, py::arg("jobs") = 1, py::arg("duration") = py::none(),

@@ -33,3 +33,19 @@ def test_envelope_options_are_checked():
         rstep.envelope(directions=0)
     with pytest.raises(ValueError, match=r"configurations"):
         rstep.envelope(configurations=["reactive", "sideways"])
+
+
+def test_every_cell_is_walked_with_each_noise_realisation():
+    small = dict(SMALL, directions=1, phases=2)
+    result = rstep.envelope(**small, seeds=2, jobs=2, configurations=["reactive"])
+    cells = result["cells"]
+    assert result["seeds"] == 2
+    assert len(cells) == 2 * 2
+    for phase in range(2):
+        pair = [c for c in cells if c["phase"] == phase]
+        assert [c["realisation"] for c in pair] == [0, 1]
+        assert pair[0]["seed"] != pair[1]["seed"]
+        # Without noise every realisation walks alike; the cell's threshold is their median.
+        assert pair[0]["threshold"] == pair[1]["threshold"]
+        assert result["configurations"][0]["directions"][0]["thresholds_ns"][phase] == \
+            pair[0]["threshold"]

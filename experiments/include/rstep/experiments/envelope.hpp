@@ -105,7 +105,10 @@ struct EnvelopeOptions {
   double resolution = 0.05;    ///< --resolution [N s], (0, impulse_max]
   double settle = 3.0;         ///< --settle: walked after the pulse ends [s], (0, 600]
   std::uint64_t seed = 1;      ///< --seed: of every cell's noise
-  int jobs = 1;                ///< --jobs: threads per process, [1, 64]
+  /// --seeds: noise realisations per cell, [1, 100]; a cell's threshold is the median of its
+  /// searches (on a plant without noise every realisation walks alike).
+  int seeds = 1;
+  int jobs = 1;  ///< --jobs: threads per process, [1, 64]
   /// --scan: cells per configuration re-checked by a dense scan of the whole impulse grid (to
   /// measure how often survival is not monotone in the impulse), [0, cells].
   int scan_cells = 0;
@@ -118,11 +121,12 @@ std::vector<EngineConfiguration> defaultEnvelopeConfigurations();
 /// Checks every option, naming its flag, its value and the allowed range.
 std::optional<Error> validate(const EnvelopeOptions& options);
 
-/// One cell: a configuration, a direction, a phase.
+/// One search: a configuration, a direction, a phase, a noise realisation.
 struct EnvelopeCell {
   int configuration = 0;  ///< into the configurations
   int direction = 0;
   int phase = 0;
+  int realisation = 0;  ///< of the cell's noise, [0, seeds)
   double azimuth_deg = 0;
   double push_time = 0;         ///< [s]
   Side support = Side::kLeft;   ///< the support foot at the push (undisturbed walk)
@@ -147,12 +151,15 @@ struct EnvelopeResult {
   EnvelopeOptions options;                          ///< with the configurations resolved
   double stride = 0;                                ///< two steps [s]
   double walk_duration = 0;
-  std::vector<EnvelopeCell> cells;  ///< by (configuration, direction, phase)
+  std::vector<EnvelopeCell> cells;  ///< by (configuration, direction, phase, realisation)
   std::vector<EnvelopeScan> scans;
   std::vector<bool> baseline_fell;  ///< per configuration: the undisturbed walk fell
   long long walks = 0;              ///< every walk run, baselines and scans included
 
-  [[nodiscard]] const EnvelopeCell& cell(int configuration, int direction, int phase) const;
+  [[nodiscard]] const EnvelopeCell& cell(int configuration, int direction, int phase,
+                                         int realisation = 0) const;
+  /// The cell's threshold: the median over its noise realisations [N s].
+  [[nodiscard]] double threshold(int configuration, int direction, int phase) const;
 };
 
 /// After every finished item (undisturbed walk, cell or scan) of this process.
@@ -170,7 +177,8 @@ using EnvelopeProgress = std::function<void(const EnvelopeProgressState&)>;
 Expected<EnvelopeResult> runEnvelope(const EnvelopePlant& plant, const EnvelopeOptions& options,
                                      const EnvelopeProgress& progress = {});
 
-/// Per (configuration, direction): the thresholds over the phases, their median and minimum.
+/// Per (configuration, direction): the cells' thresholds over the phases (each the median over
+/// its realisations), their median and minimum.
 struct DirectionSummary {
   double azimuth_deg = 0;
   std::vector<double> thresholds;
