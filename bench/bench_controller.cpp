@@ -513,8 +513,7 @@ void BM_AxisStep(benchmark::State& state) {
     return lateral[static_cast<std::size_t>(f % (2 * kStepFrames))];
   };
 
-  AxisController axis;
-  axis.initialize(*gains);
+  AxisController axis = AxisController::create(*gains).value();
   axis.reset(Eigen::Vector3d::Zero(), 0);
   for (int i = 0; i < n; ++i) axis.reference().push(sample(axis.reference().endFrame()));
   AxisFrame out;

@@ -25,8 +25,7 @@ class Harness {
  public:
   Harness(const PreviewGains& gains, Reference reference,
           const Eigen::Vector3d& state = Eigen::Vector3d::Zero())
-      : reference_(std::move(reference)) {
-    controller_.initialize(gains);
+      : controller_(AxisController::create(gains).value()), reference_(std::move(reference)) {
     controller_.reset(state, 0);
     for (int j = 1; j <= gains.preview(); ++j) EXPECT_TRUE(push());
   }
@@ -306,8 +305,7 @@ TEST(AxisController, NonFiniteMeasurementRunsOpenLoopLikeNullptr) {
 // Fewer than N buffered samples: the frame does not run and nothing changes.
 TEST(AxisController, IncompletePreviewLeavesStateUnchanged) {
   const PreviewGains& g = test::nao2012Gains();
-  AxisController c;
-  c.initialize(g);
+  AxisController c = AxisController::create(g).value();
   const Eigen::Vector3d state(0.01, -0.02, 0.03);
   c.reset(state, 7);
   EXPECT_EQ(c.reference().frontFrame(), 8) << "the first sample to push is frame + 1";

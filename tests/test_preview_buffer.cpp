@@ -32,8 +32,7 @@ void expectMatches(const PreviewBuffer& buffer, const std::deque<double>& model,
 }
 
 TEST(PreviewBuffer, StartsEmptyAtTheGivenFrame) {
-  PreviewBuffer b;
-  b.initialize(5, 10);
+  PreviewBuffer b = PreviewBuffer::create(5, 10).value();
   EXPECT_EQ(b.capacity(), 5);
   EXPECT_EQ(b.size(), 0);
   EXPECT_FALSE(b.full());
@@ -46,8 +45,7 @@ TEST(PreviewBuffer, StartsEmptyAtTheGivenFrame) {
 }
 
 TEST(PreviewBuffer, PushUntilFullThenRefuses) {
-  PreviewBuffer b;
-  b.initialize(4, 100);
+  PreviewBuffer b = PreviewBuffer::create(4, 100).value();
   std::deque<double> model;
   for (int i = 0; i < 4; ++i) {
     EXPECT_TRUE(b.push(0.1 * i));
@@ -60,8 +58,7 @@ TEST(PreviewBuffer, PushUntilFullThenRefuses) {
 }
 
 TEST(PreviewBuffer, PopDropsTheFrontAndAdvancesTheFrame) {
-  PreviewBuffer b;
-  b.initialize(3, -2);  // frames may be negative
+  PreviewBuffer b = PreviewBuffer::create(3, -2).value();  // frames may be negative
   ASSERT_TRUE(b.push(1.0));
   ASSERT_TRUE(b.push(2.0));
   ASSERT_TRUE(b.push(3.0));
@@ -77,9 +74,8 @@ TEST(PreviewBuffer, PopDropsTheFrontAndAdvancesTheFrame) {
 }
 
 TEST(PreviewBuffer, DataStaysContiguousAcrossManyWrapArounds) {
-  PreviewBuffer b;
   constexpr int kCapacity = 7;
-  b.initialize(kCapacity, 1);
+  PreviewBuffer b = PreviewBuffer::create(kCapacity, 1).value();
   std::deque<double> model;
   std::int64_t front = 1;
   double next = 0.0;
@@ -106,9 +102,8 @@ TEST(PreviewBuffer, DataStaysContiguousAcrossManyWrapArounds) {
 }
 
 TEST(PreviewBuffer, AddShiftsExactlyTheSamplesFromTheFrameOn) {
-  PreviewBuffer b;
   constexpr int kCapacity = 6;
-  b.initialize(kCapacity, 0);
+  PreviewBuffer b = PreviewBuffer::create(kCapacity, 0).value();
   std::deque<double> model;
   std::int64_t front = 0;
   for (int cycle = 0; cycle < 40; ++cycle) {  // at every head position, twice over
@@ -137,8 +132,7 @@ TEST(PreviewBuffer, AddShiftsExactlyTheSamplesFromTheFrameOn) {
 // (regression: add() once narrowed from_frame - frontFrame() to int before comparing it with
 // size(), so 2^32 wrapped to 0 and 2^32 - 1 to -1, a write before the storage).
 TEST(PreviewBuffer, AddFarBeyondTheWindowChangesNothing) {
-  PreviewBuffer b;
-  b.initialize(4, 0);
+  PreviewBuffer b = PreviewBuffer::create(4, 0).value();
   for (int i = 0; i < 4; ++i) ASSERT_TRUE(b.push(1.0));
   for (std::int64_t from :
        {std::int64_t{1} << 32, (std::int64_t{1} << 32) - 1, (std::int64_t{1} << 32) + 2,
@@ -154,8 +148,7 @@ TEST(PreviewBuffer, AddFarBeyondTheWindowChangesNothing) {
 }
 
 TEST(PreviewBuffer, ClearEmptiesAndRebases) {
-  PreviewBuffer b;
-  b.initialize(3, 0);
+  PreviewBuffer b = PreviewBuffer::create(3, 0).value();
   ASSERT_TRUE(b.push(1.0));
   ASSERT_TRUE(b.push(2.0));
   ASSERT_TRUE(b.pop());
@@ -168,8 +161,7 @@ TEST(PreviewBuffer, ClearEmptiesAndRebases) {
 }
 
 TEST(PreviewBuffer, CapacityOneWorks) {
-  PreviewBuffer b;
-  b.initialize(1, 3);
+  PreviewBuffer b = PreviewBuffer::create(1, 3).value();
   for (int i = 0; i < 10; ++i) {
     ASSERT_TRUE(b.push(static_cast<double>(i)));
     ASSERT_FALSE(b.push(-1.0));
@@ -178,6 +170,20 @@ TEST(PreviewBuffer, CapacityOneWorks) {
     expectMatches(b, {static_cast<double>(i) + 0.5}, 3 + i);
     ASSERT_TRUE(b.pop());
   }
+}
+
+TEST(PreviewBuffer, ACapacityBelowOneIsRefusedAndADefaultBufferHoldsNothing) {
+  for (const int capacity : {0, -3}) {
+    auto refused = PreviewBuffer::create(capacity);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().parameter, "capacity");
+  }
+  PreviewBuffer empty;
+  EXPECT_EQ(empty.capacity(), 0);
+  EXPECT_TRUE(empty.full());
+  EXPECT_FALSE(empty.push(1.0));
+  EXPECT_FALSE(empty.pop());
+  EXPECT_EQ(empty.add(0, 1.0), 0);
 }
 
 }  // namespace

@@ -134,8 +134,7 @@ TEST(Realtime, PreviewControllerDoesNotAllocate) {
 
 TEST(Realtime, AxisControllerStepDoesNotAllocate) {
   const PreviewGains& g = test::nao2012Gains();
-  AxisController c;
-  c.initialize(g);
+  AxisController c = AxisController::create(g).value();
   const int n = g.preview();
   constexpr int kFrames = 2000;
   std::vector<unsigned> statuses(kFrames, 0);
@@ -170,8 +169,7 @@ TEST(Realtime, AxisControllerStepDoesNotAllocate) {
 }
 
 TEST(Realtime, PreviewBufferOperationsDoNotAllocate) {
-  PreviewBuffer b;
-  b.initialize(101, 0);
+  PreviewBuffer b = PreviewBuffer::create(101, 0).value();
   double checksum = 0;
   long refused = 0;
 

@@ -20,8 +20,7 @@ LipmRun runOnce(const LipmExampleInput& in, const PreviewGains& gains, Mode mode
     return p_ref[static_cast<std::size_t>(f - 1)];
   };
 
-  AxisController axis;
-  axis.initialize(gains);
+  AxisController axis = AxisController::create(gains).value();
   axis.reset(Eigen::Vector3d::Zero(), 1);
   for (int f = 2; f <= n + 1; ++f) axis.reference().push(ref(f));
 

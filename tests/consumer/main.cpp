@@ -15,9 +15,9 @@ int main() {
   auto parameters = rstep::config::loadEngineParameters(data / "engine/default.yaml");
   if (!parameters) return std::fprintf(stderr, "%s\n", parameters.error().message().c_str()), 2;
 
-  rstep::WalkingEngine engine;
-  if (auto error = engine.initialize(*description, *parameters))
-    return std::fprintf(stderr, "%s\n", error->message().c_str()), 2;
+  auto created = rstep::WalkingEngine::create(*description, *parameters);
+  if (!created) return std::fprintf(stderr, "%s\n", created.error().message().c_str()), 2;
+  rstep::WalkingEngine& engine = *created;
 
   // 2 s of walking at 0.1 m/s; the sensors report the commanded joints and equal foot loads.
   rstep::SensorFrame sensors;

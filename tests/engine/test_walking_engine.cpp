@@ -410,10 +410,8 @@ TEST(WalkingEngine, StopsAndStandsWithFeetTogether) {
 
 TEST(WalkingEngine, RefusesBadParametersByName) {
   const auto message = [](const EngineParameters& p) {
-    WalkingEngine engine;
-    auto e = engine.initialize(test::naoV5(), p);
-    EXPECT_FALSE(engine.initialized());
-    return e ? e->message() : std::string("accepted");
+    auto e = WalkingEngine::create(test::naoV5(), p);
+    return e ? std::string("accepted") : e.error().message();
   };
   EngineParameters p;
   p.preview.zc = -0.1;
@@ -452,17 +450,23 @@ TEST(WalkingEngine, RefusesBadParametersByName) {
   EXPECT_EQ(message(p).rfind("arms.swing_gain", 0), 0u) << message(p);
   RobotDescription robot = test::naoV5();
   robot.control_period = 0.02;
-  WalkingEngine engine;
-  auto e = engine.initialize(robot, EngineParameters{});
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->parameter, "robot.control_period");
+  auto e = WalkingEngine::create(robot, EngineParameters{});
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().parameter, "robot.control_period");
 }
 
-TEST(WalkingEngine, UninitializedReturnsZerosAndAFlag) {
-  WalkingEngine engine;
-  const JointCommand& c = engine.step(WalkRequest{}, SensorFrame{});
+TEST(WalkingEngine, AMovedFromEngineReturnsZerosAndAFlag) {
+  auto created = WalkingEngine::create(test::naoV5(), EngineParameters{});
+  ASSERT_TRUE(created);
+  ASSERT_TRUE(created->initialized());
+  WalkingEngine engine = std::move(*created);
+  EXPECT_TRUE(engine.initialized());
+  EXPECT_FALSE(created->initialized());  // NOLINT(bugprone-use-after-move): what is tested
+  created->reset(Pose2{});               // NOLINT(bugprone-use-after-move)
+  const JointCommand& c = created->step(WalkRequest{}, SensorFrame{});
   EXPECT_EQ(c.flags, kEngineNotInitialized);
   for (double q : c.angles) EXPECT_EQ(q, 0.0);
+  EXPECT_EQ(engine.step(WalkRequest{}, SensorFrame{}).flags & kEngineNotInitialized, 0u);
 }
 
 /// The engine with the LIPM robot that produces its sensor frames.
@@ -471,8 +475,8 @@ struct ClosedLoop {
   sim::LipmRobot robot;
 
   static ClosedLoop make(EngineParameters parameters = {}) {
-    // No sensor delay on either side (with a 3-frame delay the loop is not yet stable on
-    // this plant: see the notes of the walking-engine issue).
+    // No sensor delay on either side: these tests are of the loop without one (the delayed
+    // loop has tests of its own).
     parameters.sensors.delay_frames = 0;
     auto engine = WalkingEngine::create(test::naoV5(), parameters);
     EXPECT_TRUE(engine);

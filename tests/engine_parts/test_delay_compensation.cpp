@@ -3,6 +3,7 @@
 
 #include <Eigen/LU>
 #include <array>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -23,8 +24,7 @@ TEST(DelayCompensation, SinceIsTheCorrectionsCarriedBackToTheSensorsFrame) {
   const LipmModel model = LipmModel::make(9.8, 0.26, 0.01, LipmDiscretization::kExact);
   std::mt19937 rng(5);
   for (const int d : {1, 3, 5, DelayCompensation::kCapacity}) {
-    DelayCompensation delay;
-    delay.initialize(model.a0, d);
+    DelayCompensation delay = DelayCompensation::create(model.a0, d).value();
     ASSERT_EQ(delay.delayFrames(), d);
     // Older corrections first (they must drop out of the sum), then a history of states.
     std::vector<std::array<Eigen::Vector3d, 2>> xh(1, {randomVector(rng), randomVector(rng)});
@@ -48,21 +48,34 @@ TEST(DelayCompensation, SinceIsTheCorrectionsCarriedBackToTheSensorsFrame) {
 
 TEST(DelayCompensation, NothingWithoutDelayOrAfterReset) {
   const LipmModel model = LipmModel::make(9.8, 0.26, 0.01, LipmDiscretization::kExact);
-  DelayCompensation none;
-  none.initialize(model.a0, 0);
+  DelayCompensation none = DelayCompensation::create(model.a0, 0).value();
   none.record({Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones()});
   EXPECT_EQ(none.since(0), Eigen::Vector3d::Zero());
-  DelayCompensation three;
-  three.initialize(model.a0, 3);
+  DelayCompensation three = DelayCompensation::create(model.a0, 3).value();
   three.record({Eigen::Vector3d::Ones(), Eigen::Vector3d::Zero()});
   EXPECT_GT(three.since(0).norm(), 0.5);
   EXPECT_EQ(three.since(1), Eigen::Vector3d::Zero());
   three.reset();
   EXPECT_EQ(three.since(0), Eigen::Vector3d::Zero());
-  // Out-of-range delays are clamped to what the ring holds.
-  DelayCompensation clamped;
-  clamped.initialize(model.a0, 1000);
-  EXPECT_EQ(clamped.delayFrames(), DelayCompensation::kCapacity);
+  // A default one compensates nothing.
+  const DelayCompensation zero;
+  EXPECT_EQ(zero.delayFrames(), 0);
+  EXPECT_EQ(zero.since(1), Eigen::Vector3d::Zero());
+}
+
+TEST(DelayCompensation, ADelayBeyondTheRingOrASingularModelIsRefused) {
+  const LipmModel model = LipmModel::make(9.8, 0.26, 0.01, LipmDiscretization::kExact);
+  for (const int d : {-1, DelayCompensation::kCapacity + 1, 1000}) {
+    auto refused = DelayCompensation::create(model.a0, d);
+    ASSERT_FALSE(refused) << d;
+    EXPECT_EQ(refused.error().parameter, "sensors.delay_frames");
+  }
+  auto singular = DelayCompensation::create(Eigen::Matrix3d::Zero(), 3);
+  ASSERT_FALSE(singular);
+  EXPECT_EQ(singular.error().parameter, "a0");
+  Eigen::Matrix3d nan = model.a0;
+  nan(0, 1) = std::nan("");
+  EXPECT_FALSE(DelayCompensation::create(nan, 3));
 }
 
 }  // namespace

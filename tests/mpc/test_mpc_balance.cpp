@@ -66,12 +66,10 @@ TEST(MpcBalance, TakesTheEnginesTimingAndRefusesASamplingOfPartFrames) {
   ASSERT_TRUE(error);
   EXPECT_EQ(error->parameter, "mpc.sampling_period");
   // Through the engine: it refuses to initialise and names the same parameter.
-  WalkingEngine engine;
-  const auto engine_error =
-      engine.initialize(test::naoV5(), EngineParameters{}, std::make_unique<MpcBalance>(bad));
-  ASSERT_TRUE(engine_error);
-  EXPECT_EQ(engine_error->parameter, "mpc.sampling_period");
-  EXPECT_FALSE(engine.initialized());
+  const auto engine =
+      WalkingEngine::create(test::naoV5(), EngineParameters{}, std::make_unique<MpcBalance>(bad));
+  ASSERT_FALSE(engine);
+  EXPECT_EQ(engine.error().parameter, "mpc.sampling_period");
 }
 
 TEST(MpcBalance, WalksTheLipmRobotFromTheEnginesEstimate) {

@@ -1,13 +1,20 @@
 #include "rstep/core/control/axis_controller.hpp"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace rstep {
 
-void AxisController::initialize(const PreviewGains& gains) {
-  gains_ = &gains;
-  buffer_.initialize(gains.preview() + 1);
-  reset(Eigen::Vector3d::Zero(), 0);
+Expected<AxisController> AxisController::create(const PreviewGains& gains) {
+  auto buffer = PreviewBuffer::create(gains.preview() + 1);
+  if (!buffer)
+    return Error{"preview.preview", std::to_string(gains.preview()), "must be >= 1 (frames)"};
+  AxisController out;
+  out.gains_ = &gains;
+  out.buffer_ = std::move(buffer).value();
+  out.reset(Eigen::Vector3d::Zero(), 0);
+  return out;
 }
 
 void AxisController::reset(const Eigen::Vector3d& state, std::int64_t frame) noexcept {

@@ -3,17 +3,28 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <string>
 
 namespace rstep {
 
-void DelayCompensation::initialize(const Eigen::Matrix3d& a0, int delay_frames) noexcept {
-  delay_ = std::clamp(delay_frames, 0, kCapacity);
-  const Eigen::Matrix3d a0_inverse = a0.inverse();
-  a0_inverse_powers_[0].setIdentity();
-  for (std::size_t i = 1; i < a0_inverse_powers_.size(); ++i) {
-    a0_inverse_powers_[i] = a0_inverse * a0_inverse_powers_[i - 1];
+Expected<DelayCompensation> DelayCompensation::create(const Eigen::Matrix3d& a0, int delay_frames) {
+  if (delay_frames < 0 || delay_frames > kCapacity) {
+    return Error{"sensors.delay_frames", std::to_string(delay_frames),
+                 "must be an integer in [0, " + std::to_string(kCapacity) + "] (frames)"};
   }
-  reset();
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(a0);
+  if (!a0.allFinite() || !lu.isInvertible()) {
+    return Error{"a0", "a singular or non-finite matrix", "must be finite and invertible"};
+  }
+  DelayCompensation out;
+  out.delay_ = delay_frames;
+  const Eigen::Matrix3d a0_inverse = a0.inverse();  // closed form; the LU only checks
+  out.a0_inverse_powers_[0].setIdentity();
+  for (std::size_t i = 1; i < out.a0_inverse_powers_.size(); ++i) {
+    out.a0_inverse_powers_[i] = a0_inverse * out.a0_inverse_powers_[i - 1];
+  }
+  out.reset();
+  return out;
 }
 
 void DelayCompensation::reset() noexcept {

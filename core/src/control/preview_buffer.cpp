@@ -1,13 +1,19 @@
 #include "rstep/core/control/preview_buffer.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace rstep {
 
-void PreviewBuffer::initialize(int capacity, std::int64_t first_frame) {
-  capacity_ = std::max(capacity, 1);
-  data_.assign(static_cast<std::size_t>(2 * capacity_), 0.0);
-  clear(first_frame);
+Expected<PreviewBuffer> PreviewBuffer::create(int capacity, std::int64_t first_frame) {
+  if (capacity < 1) {
+    return Error{"capacity", std::to_string(capacity), "must be an integer >= 1 (samples)"};
+  }
+  PreviewBuffer out;
+  out.capacity_ = capacity;
+  out.data_.assign(static_cast<std::size_t>(2 * capacity), 0.0);
+  out.clear(first_frame);
+  return out;
 }
 
 void PreviewBuffer::clear(std::int64_t first_frame) noexcept {

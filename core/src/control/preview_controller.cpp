@@ -1,18 +1,29 @@
 #include "rstep/core/control/preview_controller.hpp"
 
+#include <utility>
+
 namespace rstep {
 
 Expected<PreviewController> PreviewController::create(const PreviewParameters& preview,
                                                       const StepModifierParameters& modifier) {
-  auto gains = computePreviewGains(preview);
-  if (!gains) return gains.error();
-  PreviewController out;
-  out.gains_ = std::make_unique<const PreviewGains>(std::move(gains).value());
-  auto step_modifier = StepModifier::create(modifier, *out.gains_);
+  auto computed = computePreviewGains(preview);
+  if (!computed) return computed.error();
+  auto gains = std::make_unique<const PreviewGains>(std::move(computed).value());
+  auto step_modifier = StepModifier::create(modifier, *gains);
   if (!step_modifier) return step_modifier.error();
-  out.modifier_.emplace(std::move(step_modifier).value());
-  for (auto& axis : out.axes_) axis.initialize(*out.gains_);
-  return out;
+  auto x = AxisController::create(*gains);
+  if (!x) return x.error();
+  auto y = AxisController::create(*gains);
+  if (!y) return y.error();
+  return PreviewController(std::move(gains), std::move(step_modifier).value(), std::move(x).value(),
+                           std::move(y).value());
+}
+
+PreviewController::PreviewController(std::unique_ptr<const PreviewGains> gains,
+                                     StepModifier modifier, AxisController x,
+                                     AxisController y) noexcept
+    : gains_(std::move(gains)), axes_{std::move(x), std::move(y)} {
+  modifier_.emplace(std::move(modifier));
 }
 
 void PreviewController::reset(const Eigen::Vector3d& state_x, const Eigen::Vector3d& state_y,

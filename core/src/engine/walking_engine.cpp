@@ -294,6 +294,13 @@ std::optional<Error> WalkingEngine::initialize(const RobotDescription& descripti
   impl_ = std::make_unique<Impl>(parameters, std::move(*kinematics), std::move(*plan),
                                  std::move(*zmp), std::move(*controller), std::move(*swing),
                                  std::move(*orientation), std::move(*sensors));
+  auto delay = DelayCompensation::create(impl_->controller.gains().model.a0,
+                                         parameters.sensors.delay_frames);
+  if (!delay) {
+    impl_.reset();
+    return delay.error();
+  }
+  impl_->delay = *delay;
   impl_->balance = std::move(balance);
   if (step_gains) {
     impl_->step_observer = true;
@@ -365,7 +372,7 @@ JointAngles WalkingEngine::standingPose() const noexcept {
 void WalkingEngine::Impl::reset(const Pose2& centre) noexcept {
   const EngineParameters& p = parameters;
   frame = 0;
-  delay.initialize(controller.gains().model.a0, p.sensors.delay_frames);
+  delay.reset();
   fallen = FallCause::kNone;
   swing_step_id = -1;
   last_amount.setZero();

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "rstep/core/common/expected.hpp"
 #include "rstep/core/common/frame_status.hpp"
 #include "rstep/core/control/preview_buffer.hpp"
 #include "rstep/core/control/preview_gains.hpp"
@@ -47,8 +48,9 @@ struct AxisFrame {
 /// Before frame k the buffer must hold p_ref[k+1..k+N] (previewReady()).
 class AxisController {
  public:
-  /// Binds the gains and allocates the preview buffer (capacity N + 1, one sample of slack).
-  void initialize(const PreviewGains& gains);
+  /// Binds the gains (which must outlive the controller) and allocates the preview buffer
+  /// (capacity N + 1, one sample of slack); the state is reset to zero at frame 0.
+  [[nodiscard]] static Expected<AxisController> create(const PreviewGains& gains);
 
   /// Sets the observed state, clears v and the buffer; the next frame to run is `frame`, so
   /// the first sample to push is that of frame + 1. Never allocates.
@@ -72,6 +74,8 @@ class AxisController {
   [[nodiscard]] const PreviewGains& gains() const noexcept { return *gains_; }
 
  private:
+  AxisController() = default;
+
   const PreviewGains* gains_ = nullptr;
   PreviewBuffer buffer_;
   Eigen::Vector3d xh_ = Eigen::Vector3d::Zero();

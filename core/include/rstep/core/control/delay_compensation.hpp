@@ -10,12 +10,14 @@
 // measurement compares it with the corrected estimate of frame k - d; without it every
 // correction counts d + 1 times and the delayed loop oscillates.
 //
-// Fixed size (at most SensorParameters::kMaxDelay frames), allocation-free after construction.
+// Fixed size (at most SensorParameters::kMaxDelay frames), allocation-free; a default-constructed
+// one compensates no delay (d = 0: since() is zero).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 
+#include "rstep/core/common/expected.hpp"
 #include "rstep/core/estimation/sensor_processing.hpp"
 
 namespace rstep {
@@ -24,8 +26,10 @@ class DelayCompensation {
  public:
   static constexpr int kCapacity = SensorParameters::kMaxDelay;
 
-  /// Delay d in 0..kCapacity frames (clamped) and the model's A0 (invertible).
-  void initialize(const Eigen::Matrix3d& a0, int delay_frames) noexcept;
+  /// Delay d in 0..kCapacity frames (refused naming sensors.delay_frames) and the model's A0
+  /// (finite and invertible, refused naming "a0"); nothing recorded yet.
+  [[nodiscard]] static Expected<DelayCompensation> create(const Eigen::Matrix3d& a0,
+                                                          int delay_frames);
   /// Forgets every recorded correction.
   void reset() noexcept;
   /// Records this frame's corrections e (per axis, x and y); the oldest is dropped.

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "rstep/core/common/expected.hpp"
+
 namespace rstep {
 
 /// Holds the reference ZMP p_ref for consecutive frames [frontFrame(), endFrame()).
@@ -13,13 +15,15 @@ namespace rstep {
 /// (each sample is written twice, at i and i + capacity) so that the window from the front is
 /// always one contiguous array: the preview sum of eq. (5) is then a plain dot product.
 ///
-/// All storage is allocated by initialize(); push, pop, add and the accessors never allocate,
-/// never throw, and are O(1) except add, which is O(size()).
+/// All storage is allocated by create(); push, pop, add and the accessors never allocate,
+/// never throw, and are O(1) except add, which is O(size()). A default-constructed buffer has
+/// capacity 0 (push refuses every sample).
 class PreviewBuffer {
  public:
-  /// Allocates room for `capacity` samples (>= 1) and empties the buffer; the first sample
-  /// pushed will be that of `first_frame`.
-  void initialize(int capacity, std::int64_t first_frame = 0);
+  /// An empty buffer with room for `capacity` samples (>= 1, refused naming "capacity"); the
+  /// first sample pushed will be that of `first_frame`.
+  [[nodiscard]] static Expected<PreviewBuffer> create(int capacity, std::int64_t first_frame = 0);
+
   /// Empties the buffer; the next sample pushed is that of `first_frame`. Never allocates.
   void clear(std::int64_t first_frame) noexcept;
 

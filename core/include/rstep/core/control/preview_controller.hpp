@@ -86,10 +86,11 @@ class PreviewController {
   [[nodiscard]] const StepModifier& modifier() const noexcept { return *modifier_; }
 
  private:
-  PreviewController() = default;
+  PreviewController(std::unique_ptr<const PreviewGains> gains, StepModifier modifier,
+                    AxisController x, AxisController y) noexcept;
 
   std::unique_ptr<const PreviewGains> gains_;  // stable address: the axes point to it
-  std::array<AxisController, 2> axes_{};
+  std::array<AxisController, 2> axes_;
   std::optional<StepModifier> modifier_;
 };
 

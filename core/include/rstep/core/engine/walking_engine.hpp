@@ -25,7 +25,7 @@
 // CoM of k + 1 and the next landings instead (the observer's correction of this frame still
 // runs; the preview controller takes over again, from the estimate, when it is not active).
 //
-// Real time: initialize() allocates everything and computes the gains; step(), reset() and the
+// Real time: create() allocates everything and computes the gains; step(), reset() and the
 // accessors never allocate, never throw, do no I/O and take bounded time (O(N) per frame); an
 // external balance controller's step() is part of the frame and must do the same.
 // No static state: engines are independent.
@@ -288,10 +288,10 @@ inline constexpr std::array<std::string_view, kEngineStageCount> kEngineStageNam
 /// Flags of one engine frame (bit set = it happened).
 enum EngineFlag : std::uint32_t {
   kEngineOk = 0,
-  kEngineNotInitialized = 1u << 0,       ///< step() before initialize(): the command is all zeros
-  kEngineIkClamped = 1u << 1,            ///< at least one leg joint was clamped to its range
-  kEngineOutOfReach = 1u << 2,           ///< a foot target was beyond the leg's length
-  kEngineNonFinite = 1u << 3,            ///< a non-finite value appeared: last command kept
+  kEngineNotInitialized = 1u << 0,  ///< step() of a moved-from engine: the command is all zeros
+  kEngineIkClamped = 1u << 1,       ///< at least one leg joint was clamped to its range
+  kEngineOutOfReach = 1u << 2,      ///< a foot target was beyond the leg's length
+  kEngineNonFinite = 1u << 3,       ///< a non-finite value appeared: last command kept
   kEngineModificationClamped = 1u << 4,  ///< the plan applied less than Algorithm 1 decided
   kEngineModificationRefused = 1u << 5,  ///< the plan refused a decided modification
   kEngineSwingReplanned = 1u << 6,       ///< the swing foot's landing point moved this frame
@@ -370,26 +370,20 @@ struct JointCommand {
 
 class WalkingEngine {
  public:
-  /// An engine that must be initialized before use (step() returns zeros and a flag).
-  WalkingEngine() noexcept;
+  /// Checks the description and the parameters, computes the gains, allocates every buffer and
+  /// stands at the world origin (reset()): the only way to build an engine.
+  /// `balance`: an external balance controller (balance_controller.hpp) that, whenever it is
+  /// active, decides the CoM and the next landings instead of the preview controller and
+  /// Algorithm 1; null: the preview controller always. Its initialize() runs here.
+  [[nodiscard]] static Expected<WalkingEngine> create(
+      const RobotDescription& description, const EngineParameters& parameters,
+      std::unique_ptr<BalanceController> balance = nullptr);
+
   ~WalkingEngine();
   WalkingEngine(WalkingEngine&&) noexcept;
   WalkingEngine& operator=(WalkingEngine&&) noexcept;
   WalkingEngine(const WalkingEngine&) = delete;
   WalkingEngine& operator=(const WalkingEngine&) = delete;
-
-  /// Checks the description and the parameters, computes the gains, allocates every buffer and
-  /// stands at the world origin (reset()). On error the engine is left uninitialized.
-  /// `balance`: an external balance controller (balance_controller.hpp) that, whenever it is
-  /// active, decides the CoM and the next landings instead of the preview controller and
-  /// Algorithm 1; null: the preview controller always. Its initialize() runs here.
-  std::optional<Error> initialize(const RobotDescription& description,
-                                  const EngineParameters& parameters,
-                                  std::unique_ptr<BalanceController> balance = nullptr);
-  /// The same as a factory.
-  static Expected<WalkingEngine> create(const RobotDescription& description,
-                                        const EngineParameters& parameters,
-                                        std::unique_ptr<BalanceController> balance = nullptr);
 
   /// Back to standing, feet at centre +- lateral_distance, CoM above the centre at rest,
   /// frame 0, no modification, every filter and history cleared.
@@ -409,10 +403,13 @@ class WalkingEngine {
   [[nodiscard]] const std::array<std::int64_t, kEngineStageCount>& stageNanoseconds()
       const noexcept;
 
+  /// False only for an engine that was moved from: its step() returns zeros and
+  /// kEngineNotInitialized, reset() does nothing, and plan(), controller(), kinematics() and
+  /// parameters() must not be called.
   [[nodiscard]] bool initialized() const noexcept { return impl_ != nullptr; }
   [[nodiscard]] const EngineSignals& signals() const noexcept;
   [[nodiscard]] const JointCommand& command() const noexcept;
-  /// The footstep plan (timeline, modifications already folded in). Requires initialized().
+  /// The footstep plan (timeline, modifications already folded in).
   [[nodiscard]] const PatternGenerator& plan() const noexcept;
   [[nodiscard]] const PreviewController& controller() const noexcept;
   [[nodiscard]] const NaoKinematics& kinematics() const noexcept;
@@ -421,8 +418,13 @@ class WalkingEngine {
   [[nodiscard]] JointAngles standingPose() const noexcept;
 
  private:
+  WalkingEngine() noexcept;
+  std::optional<Error> initialize(const RobotDescription& description,
+                                  const EngineParameters& parameters,
+                                  std::unique_ptr<BalanceController> balance);
+
   struct Impl;
-  std::unique_ptr<Impl> impl_;  // allocated in initialize() only
+  std::unique_ptr<Impl> impl_;  // allocated in initialize() only; null after a move
 };
 
 }  // namespace rstep
