@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "../mujoco/mujoco_test_support.hpp"
+#include "mujoco_test_support.hpp"
 #include "rstep/experiments/mujoco_experiment.hpp"
 #include "rstep/experiments/mujoco_walk.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "../mujoco/mujoco_test_support.hpp"
+#include "mujoco_test_support.hpp"
 #include "rstep/config/engine_loader.hpp"
 #include "rstep/experiments/mujoco_walk.hpp"
 #include "rstep/mpc/mpc_balance.hpp"

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "../kinematics/kinematics_test_support.hpp"
+#include "kinematics_test_support.hpp"
 #include "rstep/config/engine_loader.hpp"
 #include "rstep/core/engine/walking_engine.hpp"
 #include "rstep/mujoco/simulation.hpp"

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
-#include "../temp_dir.hpp"
 #include "mujoco_test_support.hpp"
 #include "rstep/mujoco/video.hpp"
+#include "temp_dir.hpp"
 
 namespace rstep::test {
 namespace {

@@ -10,9 +10,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "../kinematics/kinematics_test_support.hpp"
-#include "../temp_dir.hpp"
+#include "kinematics_test_support.hpp"
 #include "rstep/experiments/mujoco_walk.hpp"
+#include "temp_dir.hpp"
 
 namespace rstep::test {
 namespace {

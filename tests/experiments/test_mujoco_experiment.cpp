@@ -8,11 +8,11 @@
 #include <set>
 #include <sstream>
 
-#include "../kinematics/kinematics_test_support.hpp"
-#include "../temp_dir.hpp"
+#include "kinematics_test_support.hpp"
 #include "rstep/experiments/mujoco_experiment.hpp"
 #include "rstep/experiments/report.hpp"
 #include "rstep/experiments/trial_statistics.hpp"
+#include "temp_dir.hpp"
 
 namespace rstep::test {
 namespace {
