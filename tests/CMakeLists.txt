@@ -118,11 +118,13 @@ else()
   message(STATUS "rstep: rstep::sim is not built (RSTEP_BUILD_APP=OFF): no engine-part tests")
 endif()
 
-# The walking engine (core/src/engine/walking_engine.cpp): API, bad input, allocation, the
-# closed loop on the LIPM robot (scenarios/lipm); and the engine's YAML loading
+# The walking engine (core/src/engine/walking_engine.cpp): API, bad input, allocation, and its
+# walks in closed loop with the LIPM robot (scenarios/lipm), with the plant the LIPM robot makes
+# for an engine (sim/src/lipm_robot.cpp); and the engine's YAML loading
 # (config/src/engine_loader.cpp). They need rstep_config and the experiments, not the program.
 if(TARGET rstep::config AND TARGET rstep::experiments)
-  rstep_test(test_walking_engine core/engine/test_walking_engine.cpp)
+  rstep_test(test_walking_engine core/engine/test_walking_engine.cpp
+             scenarios/lipm/test_walking_engine_lipm.cpp sim/test_lipm_robot.cpp)
   rstep_alloc_test(test_walking_engine_alloc core/engine/test_walking_engine_alloc.cpp)
   rstep_test(test_engine_loader config/test_engine_loader.cpp)
   foreach(name test_walking_engine test_walking_engine_alloc test_engine_loader)
