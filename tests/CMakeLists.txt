@@ -80,7 +80,11 @@ rstep_alloc_test(test_realtime core/control/test_realtime.cpp)
 rstep_alloc_test(test_allocation_counter support/test_counting_new.cpp)
 
 # Pattern generator, ZMP generator and walking parameters (core/src/planning).
-rstep_test(test_walking_plan core/planning/test_walking_plan.cpp)
+rstep_test(test_walking_plan
+  core/planning/test_walking_parameters.cpp
+  core/planning/test_pattern_generator.cpp
+  core/planning/test_zmp_generator.cpp
+)
 rstep_alloc_test(test_walking_alloc core/planning/test_walking_alloc.cpp)
 
 # Robot description and Nao kinematics (core/src/robot), and the robot's YAML loading

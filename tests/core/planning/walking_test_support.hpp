@@ -165,4 +165,30 @@ inline std::vector<Footstep> landings(const Run& run) {
   return out;
 }
 
+/// 20 s of frames at the default frame period (10 ms).
+inline constexpr int kFrames20s = 2000;
+
+/// A request to walk at (vx, vy, vt).
+inline WalkRequest walking(double vx, double vy, double vt) { return {vx, vy, vt, true}; }
+
+/// The requests of the 20 s walks, with start and stop, over which the feet and the ZMP are
+/// checked (the pattern generator's and the ZMP generator's tests).
+struct Mode {
+  const char* name;
+  Eigen::Vector3d request;
+};
+inline const Mode kModes[] = {
+    {"forward", {0.1, 0, 0}},
+    {"forward max", {0.3, 0, 0}},
+    {"backward max", {-0.12, 0, 0}},
+    {"sideways left", {0, 0.05, 0}},
+    {"sideways right max", {0, -0.2, 0}},
+    {"turn left", {0, 0, 0.3}},
+    {"turn right max", {0, 0, -1.0}},
+    {"in place", {0, 0, 0}},
+    {"curve", {0.15, 0.05, 0.4}},
+    {"everything", {0.3, -0.2, 1.0}},
+    {"opposite leads", {0.1, 0.1, -0.6}},
+};
+
 }  // namespace rstep::test

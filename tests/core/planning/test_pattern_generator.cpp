@@ -1,6 +1,5 @@
-// Pattern generator, ZMP generator and walking parameters: properties of the plan (average
-// speeds, limits, states, no crossing, ZMP inside the support polygon), modifications and
-// vetoes, and the refusal of bad parameters.
+// Pattern generator: properties of the plan (average speeds, limits, states, no crossing),
+// modifications and vetoes, the deferral of a vetoed step by Algorithm 1.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -19,75 +18,16 @@
 namespace rstep {
 namespace {
 
+using test::kFrames20s;
 using test::kHorizon;
+using test::kModes;
 using test::kPreview;
 using test::landings;
 using test::makeWalker;
+using test::Mode;
 using test::runWalk;
 using test::Walker;
-
-constexpr int kFrames20s = 2000;
-
-WalkRequest walking(double vx, double vy, double vt) { return {vx, vy, vt, true}; }
-
-// ---- Parameters ------------------------------------------------------------------------------
-
-TEST(WalkingParameters, DefaultsAreValidAndGiveWholeFrames) {
-  const WalkingParameters p;
-  EXPECT_FALSE(validate(p).has_value());
-  EXPECT_EQ(p.stepFrames(), 25);
-  EXPECT_EQ(p.doubleSupportFrames(), 5);
-  EXPECT_EQ(p.singleSupportFrames(), 20);
-  EXPECT_EQ(p.startFrames(), 25);
-}
-
-std::string messageOf(const WalkingParameters& p) {
-  const auto e = validate(p);
-  return e ? e->message() : std::string("(accepted)");
-}
-
-TEST(WalkingParameters, BadValuesNameTheParameter) {
-  WalkingParameters p;
-  p.step_duration = -1;
-  EXPECT_EQ(messageOf(p), "walking.step_duration = -1: must be finite and in [0.05, 2] (s)");
-  p = {};
-  p.double_support_ratio = 0.01;  // rounds to 0 frames
-  EXPECT_EQ(messageOf(p).rfind("walking.double_support_ratio = 0.01: must be in (0, 1)", 0), 0u)
-      << messageOf(p);
-  p = {};
-  p.min_lateral_distance = 0.05;  // the soles would overlap
-  EXPECT_EQ(messageOf(p).rfind("walking.min_lateral_distance = 0.05:", 0), 0u) << messageOf(p);
-  p = {};
-  p.max_speed_forward = std::nan("");
-  EXPECT_EQ(messageOf(p).rfind("walking.max_speed_forward = nan: must be finite", 0), 0u);
-  p = {};
-  p.max_accel_turn = 0;
-  EXPECT_EQ(messageOf(p), "walking.max_accel_turn = 0: must be finite and > 0 (rad/s^2)");
-  p = {};
-  p.zmp_y_transfer = 0.05;  // beyond the inner edge
-  EXPECT_EQ(messageOf(p).rfind("walking.zmp_y_transfer = 0.05:", 0), 0u) << messageOf(p);
-  p = {};
-  p.foot.inner = 0;
-  EXPECT_EQ(messageOf(p).rfind("walking.foot.inner = 0:", 0), 0u) << messageOf(p);
-  p = {};
-  p.reach_y_max = 0.1;
-  EXPECT_EQ(messageOf(p).rfind("walking.reach_y_max = 0.1:", 0), 0u) << messageOf(p);
-}
-
-TEST(WalkingParameters, CreateRefusesBadParametersAndHorizon) {
-  WalkingParameters p;
-  p.frame_period = 0;
-  const auto plan = PatternGenerator::create(p, kHorizon);
-  ASSERT_FALSE(plan.hasValue());
-  EXPECT_EQ(plan.error().parameter, "walking.frame_period");
-  const auto zmp = ZmpGenerator::create(p);
-  ASSERT_FALSE(zmp.hasValue());
-  EXPECT_EQ(zmp.error().parameter, "walking.frame_period");
-  const auto no_horizon = PatternGenerator::create(WalkingParameters{}, 0);
-  ASSERT_FALSE(no_horizon.hasValue());
-  EXPECT_EQ(no_horizon.error().message(),
-            "walking.horizon = 0: must be in 1..100000 (frames; preview N plus a margin)");
-}
+using test::walking;
 
 // ---- Standing, starting, walking, stopping ---------------------------------------------------
 
@@ -290,25 +230,7 @@ TEST(PatternGenerator, AccelerationLimitsAreRespected) {
   EXPECT_EQ(w.plan.state(), WalkState::kStanding);
 }
 
-// ---- Feet and ZMP over 20 s walks in every mode, with start and stop --------------------------
-
-struct Mode {
-  const char* name;
-  Eigen::Vector3d request;
-};
-const Mode kModes[] = {
-    {"forward", {0.1, 0, 0}},
-    {"forward max", {0.3, 0, 0}},
-    {"backward max", {-0.12, 0, 0}},
-    {"sideways left", {0, 0.05, 0}},
-    {"sideways right max", {0, -0.2, 0}},
-    {"turn left", {0, 0, 0.3}},
-    {"turn right max", {0, 0, -1.0}},
-    {"in place", {0, 0, 0}},
-    {"curve", {0.15, 0.05, 0.4}},
-    {"everything", {0.3, -0.2, 1.0}},
-    {"opposite leads", {0.1, 0.1, -0.6}},
-};
+// ---- Feet over 20 s walks in every mode (test::kModes), with start and stop ------------------
 
 TEST(PatternGenerator, FeetNeverCrossNorCollide) {
   const WalkingParameters p;
@@ -335,88 +257,6 @@ TEST(PatternGenerator, FeetNeverCrossNorCollide) {
           << "step " << s.id;
     }
     EXPECT_EQ(w.plan.state(), WalkState::kStanding);
-  }
-}
-
-TEST(ZmpGenerator, ReferenceStaysInsideTheSupportPolygonAtEveryFrame) {
-  const WalkingParameters p;
-  for (const Mode& mode : kModes) {
-    SCOPED_TRACE(mode.name);
-    auto w = makeWalker(p);
-    const auto run = runWalk(w, kFrames20s, [&](std::int64_t k) {
-      if (k < 50 || k >= 1500) return WalkRequest{0, 0, 0, false};
-      return walking(mode.request.x(), mode.request.y(), mode.request.z());
-    });
-    // Every segment's end points keep zmp_margin to their sole's edges, so does every sample.
-    EXPECT_GE(run.min_zmp_inside, p.zmp_margin - 1e-9) << "worst frame " << run.worst_frame;
-  }
-}
-
-TEST(ZmpGenerator, XMovesAtConstantSpeedAndYFollowsTheBezierInSingleSupport) {
-  const WalkingParameters p;
-  auto w = makeWalker(p);
-  runWalk(w, 800, [](std::int64_t) { return walking(0.2, 0, 0); });
-  // A step of the steady state.
-  const Footstep* s = nullptr;
-  for (int i = 0; i < w.plan.stepCount(); ++i) {
-    if (w.plan.step(i).kind == Footstep::Kind::kStep && w.plan.step(i).begin_frame > 850) {
-      s = &w.plan.step(i);
-      break;
-    }
-  }
-  ASSERT_NE(s, nullptr);
-  const double t_ss = p.singleSupportFrames() * p.frame_period;
-  const double vx_ss = std::min(0.2, p.zmp_x_travel_max / t_ss);
-  double previous_x = 0;
-  for (std::int64_t f = s->ss_begin_frame; f < s->end_frame; ++f) {
-    const Eigen::Vector2d z = w.zmp.referenceAt(w.plan, f);
-    if (f > s->ss_begin_frame) {
-      EXPECT_NEAR(z.x() - previous_x, vx_ss * p.frame_period, 1e-12);
-    }
-    previous_x = z.x();
-    const double tau = static_cast<double>(f - s->ss_begin_frame) / p.singleSupportFrames();
-    const double u = 1 - tau;
-    const double inward =
-        p.zmp_y_transfer * (u * u * u + tau * tau * tau) + 3 * p.zmp_y_peak * tau * u;
-    EXPECT_NEAR(z.y(), s->support_world.y - sign(s->side) * inward, 1e-12);
-  }
-  // Double support: a straight line across the feet.
-  const Eigen::Vector2d a = w.zmp.referenceAt(w.plan, s->begin_frame);  // the previous end
-  const Eigen::Vector2d b = w.zmp.referenceAt(w.plan, s->ss_begin_frame);
-  for (std::int64_t f = s->begin_frame; f < s->ss_begin_frame; ++f) {
-    const Eigen::Vector2d z = w.zmp.referenceAt(w.plan, f);
-    EXPECT_NEAR(test::cross(a, b, z), 0, 1e-12);
-  }
-  EXPECT_LT(sign(s->side) * (a.y() - b.y()), 0);  // it crosses to the landed foot
-}
-
-TEST(ZmpGenerator, FillEqualsReferenceAtFrameByFrame) {
-  auto w = makeWalker();
-  runWalk(w, 700, [](std::int64_t) { return walking(0.1, 0.05, 0.3); });
-  std::vector<double> x(kPreview), y(kPreview);
-  ASSERT_EQ(w.zmp.fill(w.plan, w.plan.now() + 1, x, y), kPreview);
-  for (int j = 0; j < kPreview; ++j) {
-    const Eigen::Vector2d z = w.zmp.referenceAt(w.plan, w.plan.now() + 1 + j);
-    EXPECT_EQ(x[static_cast<std::size_t>(j)], z.x());
-    EXPECT_EQ(y[static_cast<std::size_t>(j)], z.y());
-  }
-}
-
-TEST(ZmpGenerator, TurningRotatesTheReferenceWithTheFoot) {
-  const WalkingParameters p;
-  auto w = makeWalker(p);
-  runWalk(w, 900, [](std::int64_t) { return walking(0.15, 0, 0.5); });
-  for (int i = 0; i < w.plan.stepCount(); ++i) {
-    const Footstep& s = w.plan.step(i);
-    if (s.kind != Footstep::Kind::kStep || s.begin_frame <= w.plan.now()) continue;
-    // In the foot's own frame the single-support ZMP runs along x at constant y offsets.
-    const Pose2 start{w.zmp.singleSupportPoint(s, 0).x(), w.zmp.singleSupportPoint(s, 0).y(), 0};
-    const Pose2 end{w.zmp.singleSupportPoint(s, 1).x(), w.zmp.singleSupportPoint(s, 1).y(), 0};
-    const Pose2 a = relativePose(s.support_world, start);
-    const Pose2 b = relativePose(s.support_world, end);
-    EXPECT_NEAR(a.y, b.y, 1e-12);
-    EXPECT_NEAR(a.y, -sign(s.side) * p.zmp_y_transfer, 1e-12);
-    EXPECT_GT(b.x - a.x, 0);
   }
 }
 
