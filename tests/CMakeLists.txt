@@ -141,11 +141,23 @@ endif()
 
 # ---- The experiments (experiments/) and the program (app/) ------------------------------------
 
-# The LIPM example, reports, trial statistics, the envelope, and the program end to end.
+# The LIPM example, reports, trial statistics, the envelope (experiments/), and the program end
+# to end (app/: app/main.cpp in test_cli.cpp, each app/cmd_<command>.cpp in test_cmd_<command>.cpp).
 if(RSTEP_BUILD_APP)
-  rstep_test(test_experiments experiments/test_lipm_example.cpp app/test_cli.cpp
-             experiments/test_report.cpp experiments/test_trial_statistics.cpp
-             experiments/test_envelope.cpp)
+  rstep_test(test_experiments
+    experiments/test_lipm_example.cpp
+    experiments/test_report.cpp
+    experiments/test_trial_statistics.cpp
+    experiments/test_envelope.cpp
+    app/test_cli.cpp
+    app/test_cmd_gains.cpp
+    app/test_cmd_config.cpp
+    app/test_cmd_lipm_example.cpp
+    app/test_cmd_demo.cpp
+    app/test_cmd_walk.cpp
+    app/test_cmd_experiment.cpp
+    app/test_cmd_envelope.cpp
+  )
   target_link_libraries(test_experiments PRIVATE rstep::experiments)
   target_compile_definitions(test_experiments PRIVATE RSTEP_BINARY="$<TARGET_FILE:rstep>"
                                                       RSTEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

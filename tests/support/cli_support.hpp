@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "temp_dir.hpp"
@@ -199,6 +200,20 @@ inline void expectRowsOf(const Json& j, std::size_t rows, std::size_t width,
     ASSERT_EQ(row.kind, Json::kArray) << name;
     ASSERT_EQ(row.items.size(), width) << name;
     for (const Json& v : row.items) EXPECT_EQ(v.kind, Json::kNumber) << name;
+  }
+}
+
+// Runs `rstep <command> <case> --out <out>` for every case: each exits with 2, says on one line
+// of stderr what it names, and writes nothing at `out`.
+inline void expectRefused(const std::string& command,
+                          const std::vector<std::pair<std::string, std::string>>& cases,
+                          const fs::path& out) {
+  for (const auto& [args, named] : cases) {
+    const Outcome r = rstep(command + " " + args + " --out " + quote(out));
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(named), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err).size(), 1u) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output written for " << args;
   }
 }
 
