@@ -186,6 +186,7 @@ if(TARGET rstep_mujoco AND TARGET rstep::config)
     sim/mujoco/test_simulation.cpp
     scenarios/mujoco/test_mujoco_engine.cpp
     sim/mujoco/test_simulation_profiles.cpp
+    sim/mujoco/test_stance.cpp
     config/mujoco/test_mujoco_loader.cpp
   )
   target_link_libraries(test_mujoco PRIVATE rstep::mujoco rstep::config rstep::config_mujoco

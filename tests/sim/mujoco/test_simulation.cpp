@@ -230,15 +230,6 @@ TEST(MujocoSimulation, TheBeamIsGround) {
   EXPECT_EQ(bodies.size(), 2u);  // the feet
 }
 
-TEST(MujocoStance, AnOptionOutOfRangeIsRefusedByItsName) {
-  mujoco::StanceOptions o;
-  o.com_height = 0.4;
-  const auto pose = mujoco::standingPose(naoV5Kinematics(), o);
-  ASSERT_FALSE(pose);
-  EXPECT_EQ(pose.error().message(),
-            "stance.com_height = 0.4: must be finite and in [0.18, 0.3] (m)");
-}
-
 TEST(MujocoSimulation, BadOptionsAreRefusedWithTheirNameValueAndRange) {
   const auto refused = [](const SimulationOptions& o) {
     auto sim = NaoSimulation::create(naoV5(), o);
