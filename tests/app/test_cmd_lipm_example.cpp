@@ -17,8 +17,6 @@ namespace {
 using namespace rstep::test;  // NOLINT(google-build-using-namespace): the helpers of cli_support
 using rstep::test::rstep;     // hides the namespace rstep for unqualified calls
 
-const std::string kPublishedFile = RSTEP_SHARED_DIR "/data/lipm_example/zmp_ref.csv";
-
 TEST(CliLipmExample, WritesTheCsvAndTheSummaryAndWarnsWithoutGnuplot) {
   TempDir dir;
   const fs::path out = dir / "out";

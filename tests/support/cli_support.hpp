@@ -21,6 +21,9 @@ namespace rstep::test {
 
 namespace fs = std::filesystem;
 
+// The published example's ZMP reference in the shared data (../shared), when it is there.
+inline const std::string kPublishedFile = RSTEP_SHARED_DIR "/data/lipm_example/zmp_ref.csv";
+
 // A PATH without gnuplot (and without anything else: rstep needs nothing from PATH).
 inline const std::string kNoGnuplot = "PATH=/nonexistent-rstep-test ";
 
