@@ -167,7 +167,7 @@ struct MpcSolveInfo {
 
 class HerdtMpc {
  public:
-  static Expected<HerdtMpc> create(const MpcParameters& parameters);
+  [[nodiscard]] static Expected<HerdtMpc> create(const MpcParameters& parameters);
 
   /// Standing: feet at (0, +-lateral_distance) in the world, time 0, the initial double
   /// support, no warm start.

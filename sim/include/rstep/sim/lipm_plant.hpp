@@ -110,8 +110,8 @@ std::string_view name(FallReason reason);
 
 class LipmPlant {
  public:
-  static Expected<LipmPlant> create(const LipmPlantParameters& parameters,
-                                    std::span<const Push> pushes = {});
+  [[nodiscard]] static Expected<LipmPlant> create(const LipmPlantParameters& parameters,
+                                                  std::span<const Push> pushes = {});
 
   /// Back to time 0, the given CoM state, the pushes pending, no fall, the noise restarted
   /// from the seed, the delay line filled with this state.

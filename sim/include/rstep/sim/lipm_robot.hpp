@@ -49,10 +49,11 @@ LipmPlantParameters plantFor(const EngineParameters& parameters,
 class LipmRobot {
  public:
   /// `feet`: the robot's soles and FSRs (the same description the engine uses).
-  static Expected<LipmRobot> create(const LipmPlantParameters& parameters,
-                                    const FootDescription& feet, std::span<const Push> pushes = {},
-                                    ComPivot pivot = ComPivot::kSupportFoot,
-                                    bool saturate_zmp = true);
+  [[nodiscard]] static Expected<LipmRobot> create(const LipmPlantParameters& parameters,
+                                                  const FootDescription& feet,
+                                                  std::span<const Push> pushes = {},
+                                                  ComPivot pivot = ComPivot::kSupportFoot,
+                                                  bool saturate_zmp = true);
 
   /// Starts from an engine that was just reset: its CoM at rest, its feet, its first command.
   void reset(const WalkingEngine& engine) noexcept;

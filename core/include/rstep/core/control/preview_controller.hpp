@@ -45,8 +45,8 @@ struct ControllerFrame {
 /// allocate, never throw and do bounded work (O(N) per frame).
 class PreviewController {
  public:
-  static Expected<PreviewController> create(const PreviewParameters& preview,
-                                            const StepModifierParameters& modifier);
+  [[nodiscard]] static Expected<PreviewController> create(const PreviewParameters& preview,
+                                                          const StepModifierParameters& modifier);
 
   PreviewController(PreviewController&&) noexcept = default;
   PreviewController& operator=(PreviewController&&) noexcept = default;

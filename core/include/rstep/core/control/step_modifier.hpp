@@ -88,8 +88,8 @@ struct Decision {
 class StepModifier {
  public:
   /// Checks the parameters against the gains (the window must fit 2..N+1).
-  static Expected<StepModifier> create(const StepModifierParameters& parameters,
-                                       const PreviewGains& gains);
+  [[nodiscard]] static Expected<StepModifier> create(const StepModifierParameters& parameters,
+                                                     const PreviewGains& gains);
 
   /// Decides the modifications of frame `now` for the observer errors e (x, y) of that frame.
   /// `steps` are the next steps, ordered by begin_frame, first the one that begins when the

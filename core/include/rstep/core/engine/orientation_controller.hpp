@@ -109,7 +109,8 @@ struct OrientationOutput {
 class OrientationController {
  public:
   OrientationController() noexcept = default;
-  static Expected<OrientationController> create(const OrientationParameters& parameters);
+  [[nodiscard]] static Expected<OrientationController> create(
+      const OrientationParameters& parameters);
 
   /// One frame. The transition foot_in_air true -> false is the touchdown: phi_f := the last
   /// body angle of the air phase, ts := 0; every later ground frame ts += 1.

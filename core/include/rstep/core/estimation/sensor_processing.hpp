@@ -246,8 +246,8 @@ class SensorProcessor {
  public:
   /// Checks the parameters and the FSR positions (finite) of the left foot (the right foot's are
   /// mirrored).
-  static Expected<SensorProcessor> create(const SensorParameters& parameters,
-                                          const FootDescription& feet);
+  [[nodiscard]] static Expected<SensorProcessor> create(const SensorParameters& parameters,
+                                                        const FootDescription& feet);
 
   /// One frame; `out` is fully overwritten. `legs` is read with com_source = kinematics (and
   /// may be null otherwise, or when the legs measured nothing: then the tilt model is used).

@@ -125,7 +125,8 @@ class PatternGenerator {
   /// horizon_frames: how far ahead of the current frame the timeline must reach (preview N
   /// plus a margin, e.g. N + 10). Refuses invalid parameters (validate()) and horizons outside
   /// 1..100000.
-  static Expected<PatternGenerator> create(const WalkingParameters& parameters, int horizon_frames);
+  [[nodiscard]] static Expected<PatternGenerator> create(const WalkingParameters& parameters,
+                                                         int horizon_frames);
 
   /// Stands with the ankles at centre +- lateral_distance (left +y of centre's heading) from
   /// `frame` on; forgets the request filter and every planned step.

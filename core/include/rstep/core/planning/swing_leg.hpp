@@ -102,7 +102,7 @@ class SwingTrajectory {
  public:
   SwingTrajectory() noexcept;
   /// Validates the shape and computes the spline's peak.
-  static Expected<SwingTrajectory> create(const SwingParameters& parameters);
+  [[nodiscard]] static Expected<SwingTrajectory> create(const SwingParameters& parameters);
 
   /// Begins a swing of `duration` [s] from `lift_off` to `landing` with apex clearance
   /// `step_height` [m] above the line between them. Refused (false, trajectory unchanged) if a

@@ -35,7 +35,7 @@ namespace rstep {
 /// O(count + timeline length).
 class ZmpGenerator {
  public:
-  static Expected<ZmpGenerator> create(const WalkingParameters& parameters);
+  [[nodiscard]] static Expected<ZmpGenerator> create(const WalkingParameters& parameters);
 
   /// The reference ZMP at `frame`, world frame [m]. Outside the timeline: the nearest end.
   [[nodiscard]] Eigen::Vector2d referenceAt(const PatternGenerator& plan,

@@ -153,7 +153,7 @@ class NaoKinematics {
  public:
   /// Checks the description (validate()) and that its leg has the Nao's layout that the
   /// closed-form inverse kinematics needs. Allocates (copies the description).
-  static Expected<NaoKinematics> create(const RobotDescription& description);
+  [[nodiscard]] static Expected<NaoKinematics> create(const RobotDescription& description);
 
   // --- Forward kinematics --------------------------------------------------------------------
 

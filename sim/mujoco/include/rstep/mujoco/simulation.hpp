@@ -173,8 +173,8 @@ class NaoSimulation {
  public:
   /// Checks the description (with NaoKinematics::create), the options, and builds the model.
   /// reset() with the zero pose has been done.
-  static Expected<NaoSimulation> create(const RobotDescription& description,
-                                        const SimulationOptions& options);
+  [[nodiscard]] static Expected<NaoSimulation> create(const RobotDescription& description,
+                                                      const SimulationOptions& options);
 
   NaoSimulation(NaoSimulation&&) noexcept;
   NaoSimulation& operator=(NaoSimulation&&) noexcept;

@@ -48,8 +48,9 @@ class VideoRecorder {
   /// Opens the OpenGL context and starts ffmpeg writing `path`. Errors: "mujoco.video.display"
   /// (no X display or no OpenGL context), "mujoco.video.ffmpeg" (not found or could not
   /// start), an option ("mujoco.video.width", ...).
-  static Expected<VideoRecorder> create(const NaoSimulation& sim, const std::filesystem::path& path,
-                                        const VideoOptions& options = {});
+  [[nodiscard]] static Expected<VideoRecorder> create(const NaoSimulation& sim,
+                                                      const std::filesystem::path& path,
+                                                      const VideoOptions& options = {});
 
   VideoRecorder(VideoRecorder&&) noexcept;
   VideoRecorder& operator=(VideoRecorder&&) noexcept;
