@@ -174,15 +174,15 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
   const int per = options.directions * options.phases * options.seeds;
   const std::size_t nc = options.configurations.size();
   if (root) {
-    std::fprintf(
-        stderr,
-        "envelope (%s): %zu configurations x %d directions x %d phases%s = %zu cells, "
-        "impulse up to %g N s in steps of <= %g N s, %d job%s x %d process%s\n",
-        plant.name.c_str(), nc, options.directions, options.phases,
-        options.seeds == 1 ? "" : (" x " + std::to_string(options.seeds) + " seeds").c_str(),
-        nc * per, options.impulse_max, options.resolution, options.jobs,
-        options.jobs == 1 ? "" : "s", ex::ProcessGroup::size(),
-        ex::ProcessGroup::size() == 1 ? "" : "es");
+    const std::string seeds =
+        options.seeds == 1 ? "" : " x " + std::to_string(options.seeds) + " seeds";
+    std::fprintf(stderr,
+                 "envelope (%s): %zu configurations x %d directions x %d phases%s = %zu cells, "
+                 "impulse up to %g N s in steps of <= %g N s, %d job%s x %d process%s\n",
+                 plant.name.c_str(), nc, options.directions, options.phases, seeds.c_str(),
+                 nc * per, options.impulse_max, options.resolution, options.jobs,
+                 options.jobs == 1 ? "" : "s", ex::ProcessGroup::size(),
+                 ex::ProcessGroup::size() == 1 ? "" : "es");
   }
   EnvelopeBar bar;
   auto result = ex::runEnvelope(plant, options, [&bar, root](const ex::EnvelopeProgressState& p) {

@@ -2,7 +2,6 @@
 #include "rstep/core/control/delay_compensation.hpp"
 
 #include <Eigen/LU>
-#include <algorithm>
 #include <string>
 
 namespace rstep {

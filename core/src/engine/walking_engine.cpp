@@ -291,15 +291,12 @@ std::optional<Error> WalkingEngine::initialize(const RobotDescription& descripti
     if (!gains) return refused;
     step_gains = std::move(gains).value();
   }
+  auto delay =
+      DelayCompensation::create(controller->gains().model.a0, parameters.sensors.delay_frames);
+  if (!delay) return delay.error();
   impl_ = std::make_unique<Impl>(parameters, std::move(*kinematics), std::move(*plan),
                                  std::move(*zmp), std::move(*controller), std::move(*swing),
                                  std::move(*orientation), std::move(*sensors));
-  auto delay = DelayCompensation::create(impl_->controller.gains().model.a0,
-                                         parameters.sensors.delay_frames);
-  if (!delay) {
-    impl_.reset();
-    return delay.error();
-  }
   impl_->delay = *delay;
   impl_->balance = std::move(balance);
   if (step_gains) {
