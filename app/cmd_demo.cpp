@@ -357,7 +357,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
   const std::optional<fs::path> reference = findPublishedReference();
   int count = 7;
 #ifdef RSTEP_HAVE_MPC
-  ++count;
+  count += 2;
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
   count += 3;
@@ -561,6 +561,42 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     if (outputs->plots_rendered) {
       md.image("preview engine frame time (Fig. 7)", "timing/fig7_preview.png");
       md.image("MPC solve time (Fig. 8)", "timing/fig8_mpc.png");
+    }
+  }
+
+  // The MPC beside the preview engine in the envelope of the LIPM robot, on a coarse grid (the
+  // full grids of both plants: docs/experiments.md, "The MPC in the envelope").
+  stage(8, count,
+        "push-recovery envelope on the LIPM robot with the MPC (coarse: 4 directions x 2 phases, "
+        "0.1 N s)");
+  {
+    auto robot = config::loadRobotDescription(defaultRobotFile());
+    if (!robot) return fail(app, robot.error(), kExitUsage);
+    ex::EnvelopeOptions options;
+    options.directions = 4;
+    options.phases = 2;
+    options.resolution = 0.1;
+    options.jobs = jobs;
+    auto configurations = ex::parseConfigurations("reactive,no_reactive,mpc", "configurations");
+    if (!configurations) return fail(app, configurations.error(), kExitFailure);
+    options.configurations = *configurations;
+    const ex::EnvelopePlant plant =
+        ex::lipmEnvelopePlant(*robot, EngineParameters{}, ex::WalkOptions{});
+    if (const int code = reportEnvelopeDemo(
+            app, md, plant, options,
+            "Push-recovery envelope on the LIPM robot: the MPC beside the preview engine",
+            "envelope-lipm-mpc",
+            "`rstep experiment envelope --plant lipm --configurations reactive,no_reactive,mpc "
+            "--directions 4 --phases 2 --resolution 0.1`: the envelope of the LIPM robot on a "
+            "coarse grid, with the MPC with automatic footstep placement (Herdt et al. 2010) as "
+            "the engine's balance controller (`mpc`: the structured solver every frame, on the "
+            "engine's sensors and observer, Algorithm 1 off; docs/mpc.md, \"On the MuJoCo "
+            "Nao\"). On the full grids of both plants (docs/experiments.md, \"The MPC in the "
+            "envelope\") the MPC survives more than the preview engine from the front of the "
+            "LIPM robot and less sideways, and on the stiff MuJoCo Nao it is at or below the "
+            "preview engine without reactive stepping in 7 of 8 directions.",
+            dir, gnuplot)) {
+      return code;
     }
   }
 #endif

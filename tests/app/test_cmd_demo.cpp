@@ -17,6 +17,19 @@ namespace {
 using namespace rstep::test;  // NOLINT(google-build-using-namespace): the helpers of cli_support
 using rstep::test::rstep;     // hides the namespace rstep for unqualified calls
 
+// The sum of the thresholds at 180 deg (from the front) by configuration, from the lines of an
+// envelope.csv (its header first).
+std::map<std::string, double> thresholdsFromTheFront(const std::vector<std::string>& csv) {
+  std::map<std::string, double> sums;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    std::vector<std::string> f;
+    std::stringstream row(csv[i]);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    if (f.size() > 7 && f[1] == "180") sums[f[0]] += std::stod(f[7]);  // threshold_ns
+  }
+  return sums;
+}
+
 TEST(CliDemo, WritesTheReportWithProgress) {
   TempDir dir;
   const Outcome r = rstep("demo --out " + quote(dir.path()), kNoGnuplot);
@@ -53,16 +66,19 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   const std::vector<std::string> noisy =
       lines(readFile(dir / "envelope-lipm-noise" / "envelope.csv"));
   EXPECT_EQ(noisy.size(), 1u + 4u * 8u * 10u);
-  std::map<std::string, double> front;  // sum of the thresholds at 180 deg, by configuration
-  for (std::size_t i = 1; i < noisy.size(); ++i) {
-    std::vector<std::string> f;
-    std::stringstream row(noisy[i]);
-    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
-    if (f.size() > 7 && f[1] == "180") front[f[0]] += std::stod(f[7]);
-  }
+  std::map<std::string, double> front = thresholdsFromTheFront(noisy);
   EXPECT_GT(front["reactive"], 1.5 * front["no_reactive"]);
   // The gyro's CoM velocity (engine.feedback: velocity) raises them by a quarter (1.27 times).
   EXPECT_GT(front["velocity"], 1.15 * front["reactive"]);
+#ifdef RSTEP_HAVE_MPC
+  // The MPC in the LIPM robot's envelope (coarse): from the front it survives more than the
+  // preview engine without reactive stepping (3.15 against 2.05 N s on the full grid).
+  EXPECT_NE(report.find("the MPC beside the preview engine"), std::string::npos) << report;
+  const std::vector<std::string> mpc = lines(readFile(dir / "envelope-lipm-mpc" / "envelope.csv"));
+  EXPECT_EQ(mpc.size(), 1u + 3u * 4u * 2u);
+  std::map<std::string, double> mpc_front = thresholdsFromTheFront(mpc);
+  EXPECT_GT(mpc_front["mpc"], 1.1 * mpc_front["no_reactive"]);
+#endif
 #if defined(RSTEP_HAVE_MUJOCO) && defined(RSTEP_HAVE_MPC)
   // The MPC on the MuJoCo Nao beside the preview engine: it walks the 10 s undisturbed.
   EXPECT_NE(report.find("The MPC on the MuJoCo Nao, beside the preview engine"), std::string::npos);
