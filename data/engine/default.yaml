@@ -89,6 +89,7 @@ engine:                         # the engine's own switches
   ik_veto: true                 # veto modifications whose landing the inverse kinematics cannot reach
   saturate_observed_zmp: true   # hold the observer's ZMP inside the next frame's support polygon (rstep)
   anti_windup: freeze           # none | held_error | freeze: the integral of the ZMP error while the ZMP is held (rstep)
+  zmp_hold: zmp                 # zmp | state: what the ZMP hold replaces in the observer's state: its ZMP, or the whole state (as if the frame's input had ended at the held ZMP) (rstep)
   step_adjustment: algorithm1   # algorithm1 | capture_point: how reactive stepping moves steps: Algorithm 1 or the capture-point baseline
   feedback: paper               # paper | authors | velocity: which measurement corrects the observer and which moves steps: eq. (8), the authors' robot code, or eq. (8) with the gyro's CoM velocity (rstep)
   authors_zmp_ratio: 0.25       # feedback: authors: the share of the ZMP error fed to the observer

@@ -62,7 +62,7 @@ unsigned PreviewController::step(const std::array<AxisMeasurement, 2>* measureme
 }
 
 unsigned PreviewController::holdZmp(const Eigen::Vector2d& held, AntiWindup anti_windup,
-                                    ControllerFrame& out) noexcept {
+                                    ControllerFrame& out, bool whole_state) noexcept {
   unsigned axes_held = 0;
   for (int axis = 0; axis < 2; ++axis) {
     AxisController& a = axes_[static_cast<std::size_t>(axis)];
@@ -76,6 +76,14 @@ unsigned PreviewController::holdZmp(const Eigen::Vector2d& held, AntiWindup anti
       a.adjustIntegratedError(f.reference_zmp - xh(2));
     }
     if (axis_held) axes_held |= 1u << axis;
+    const Eigen::Vector3d& b = gains_->model.b;
+    if (whole_state && axis_held && b(2) != 0.0) {
+      // xh[k+1] = A0 xh[k] + e + b u (8) with the u that ends at the held ZMP.
+      const double du = (held(axis) - xh(2)) / b(2);
+      xh += b * du;
+      f.u += du;
+      f.next = xh;
+    }
     xh(2) = held(axis);
     a.setObservedState(xh);
     f.next(2) = held(axis);

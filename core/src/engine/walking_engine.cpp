@@ -975,7 +975,8 @@ void WalkingEngine::Impl::holdZmp(FrameScratch& s) noexcept {
                                    controller_frame.axes[1].next(2)};
     const Eigen::Vector2d held = projectIntoPolygon(s.polygon(), zmp_next);
     if (held != zmp_next) {
-      const unsigned axes_held = controller.holdZmp(held, p.anti_windup, controller_frame);
+      const unsigned axes_held =
+          controller.holdZmp(held, p.anti_windup, controller_frame, p.zmp_hold == ZmpHold::kState);
       signals.zmp_held = {(axes_held & 1u) != 0, (axes_held & 2u) != 0};
       signals.flags |= kEngineZmpSaturated;
     }

@@ -19,8 +19,10 @@ struct HeldFrame {
   double reference = 0;  // p_ref[k+1] in x
 };
 
-HeldFrame stepTowardsAStep() {
-  auto created = PreviewController::create(test::nao2012(), StepModifierParameters{});
+HeldFrame stepTowardsAStep(LipmDiscretization discretization = LipmDiscretization::kEuler) {
+  PreviewParameters parameters = test::nao2012();
+  parameters.discretization = discretization;
+  auto created = PreviewController::create(parameters, StepModifierParameters{});
   EXPECT_TRUE(created) << created.error().message();
   HeldFrame h{std::move(created).value(), {}, 0, 0, 0};
   h.controller.reset(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0);
@@ -63,6 +65,33 @@ TEST(PreviewController, HoldZmpSetsTheObservedZmpAndAdjustsTheIntegralByTheRule)
     }
     EXPECT_EQ(h.controller.axis(1).integratedError(), v_y) << "y was not held";
   }
+}
+
+TEST(PreviewController, HoldingTheWholeStateEndsTheFramesInputAtTheHeldZmp) {
+  // The state eq. (8) gives with the u that ends at the held ZMP: the CoM and its velocity
+  // differ from the ZMP-only hold by b (u_held - u), and the ZMP is the held one. (With the
+  // exact discretisation, the engine's: in the paper's Euler step b = (0, 0, dt), the input
+  // reaches the CoM only in the next frame and the two holds agree.)
+  HeldFrame only_zmp = stepTowardsAStep(LipmDiscretization::kExact);
+  HeldFrame whole = stepTowardsAStep(LipmDiscretization::kExact);
+  const Eigen::Vector3d before = whole.controller.axis(0).observedState();
+  const double u = whole.frame.axes[0].u;
+  const Eigen::Vector2d held(whole.unheld - 0.01, whole.frame.axes[1].next(2));
+  only_zmp.controller.holdZmp(held, AntiWindup::kFreeze, only_zmp.frame);
+  EXPECT_EQ(whole.controller.holdZmp(held, AntiWindup::kFreeze, whole.frame, true), 1u);
+  const Eigen::Vector3d& b = whole.controller.gains().model.b;
+  const double du = -0.01 / b(2);
+  const Eigen::Vector3d expected = before + b * du;
+  const Eigen::Vector3d& xh = whole.controller.axis(0).observedState();
+  EXPECT_NEAR(xh(0), expected(0), 1e-15);
+  EXPECT_NEAR(xh(1), expected(1), 1e-15);
+  EXPECT_EQ(xh(2), held.x());
+  EXPECT_NEAR(whole.frame.axes[0].u, u + du, 1e-12);
+  EXPECT_EQ(whole.frame.axes[0].next, xh);
+  // Less ZMP ahead means less of the CoM's acceleration forwards than the ZMP-only hold keeps.
+  EXPECT_GT(xh(1), only_zmp.controller.axis(0).observedState()(1));
+  EXPECT_EQ(whole.controller.axis(1).observedState(), only_zmp.controller.axis(1).observedState())
+      << "y was not held";
 }
 
 }  // namespace

@@ -335,6 +335,34 @@ TEST(WalkingEngine, AntiWindupKeepsTheIntegralWhileTheZmpIsHeldAndCatchesAPush) 
   EXPECT_GT(held, 5);  // the push did saturate the ZMP
 }
 
+TEST(WalkingEngine, HoldingTheWholeStateKeepsTheObservedVelocityOnTheTrueOnesSide) {
+  // 2.5 N s from the front at 3.1 s: the ZMP sits at the heels while the controller asks for
+  // more. Holding only the observer's ZMP keeps the acceleration of the ZMP asked for beyond
+  // the heel in its CoM velocity, which then points forwards while the robot moves backwards;
+  // holding the whole state (engine.zmp_hold: state) it follows the true velocity.
+  WalkOptions options;
+  options.duration = 3.45;
+  options.pushes = {sim::Push{sim::PushKind::kForce, 3.1, {-25.0, 0.0}, 0.1}};
+  EngineParameters whole;
+  whole.zmp_hold = ZmpHold::kState;
+  auto zmp = experiments::runLipmWalk(test::naoV5(), EngineParameters{}, options);
+  auto state = experiments::runLipmWalk(test::naoV5(), whole, options);
+  ASSERT_TRUE(zmp && state);
+  // From 0.15 s after the push began, the largest gap to the true velocity (x).
+  const auto worst = [](const experiments::WalkResult& r) {
+    double gap = 0;
+    for (const experiments::WalkRow& row : r.rows) {
+      if (row.signals.time < 3.25) continue;
+      EXPECT_LT(row.com_velocity_true.x(), -0.15) << "t = " << row.signals.time;
+      gap = std::max(gap,
+                     std::abs(row.signals.com_velocity_observed.x() - row.com_velocity_true.x()));
+    }
+    return gap;
+  };
+  EXPECT_GT(worst(*zmp), 0.3);  // the wrong sign: about +0.1 to +0.3 m/s against -0.28
+  EXPECT_LT(worst(*state), 0.05);
+}
+
 TEST(WalkingEngine, AVetoedModificationIsDeferredToALaterStep) {
   // A push to the left: the lateral shift that would bring the right foot inward (below the
   // minimum lateral distance) is vetoed for that step and goes to the next one (kmax = 2), which

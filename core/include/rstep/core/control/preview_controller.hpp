@@ -70,9 +70,12 @@ class PreviewController {
   /// support polygon nearest the one step() gave; an rstep addition to the paper, which the
   /// real ZMP's saturation calls for), and the integral v adjusted by `anti_windup`. Updates
   /// `out` (the next state's ZMP, v) as if step() had produced it; returns which axes were
-  /// held (bit 0: x, bit 1: y). Never allocates.
-  unsigned holdZmp(const Eigen::Vector2d& held, AntiWindup anti_windup,
-                   ControllerFrame& out) noexcept;
+  /// held (bit 0: x, bit 1: y). `whole_state`: the frame's input u is replaced by the one that
+  /// ends at the held ZMP, so that the CoM and its velocity follow the held ZMP too (with only
+  /// the ZMP replaced they keep the acceleration of the ZMP asked for beyond the edge). Never
+  /// allocates.
+  unsigned holdZmp(const Eigen::Vector2d& held, AntiWindup anti_windup, ControllerFrame& out,
+                   bool whole_state = false) noexcept;
 
   [[nodiscard]] bool previewReady() const noexcept {
     return axes_[0].previewReady() && axes_[1].previewReady();

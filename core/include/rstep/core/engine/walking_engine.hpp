@@ -81,6 +81,9 @@ enum class StepAdjustment : std::uint8_t {
   kCapturePoint,
 };
 
+/// What of the observer's state the ZMP hold replaces (EngineParameters::zmp_hold).
+enum class ZmpHold : std::uint8_t { kZmp, kState };
+
 /// Which measurement corrects the observer and which one moves steps.
 enum class FeedbackStructure : std::uint8_t {
   /// The paper's eq. (8): e = L (y - Cm xh) with the measured CoM and ZMP corrects the observer
@@ -148,6 +151,10 @@ struct EngineParameters {
   /// What the integral of the ZMP error (v, eq. 5) does in a frame in which the observer's ZMP
   /// is held at the support polygon's edge (saturate_observed_zmp); docs/engine.md.
   AntiWindup anti_windup = AntiWindup::kFreeze;
+  /// What of the observer's state the ZMP hold replaces (saturate_observed_zmp): only its ZMP
+  /// (`zmp`), or the whole state, as if the frame's input had ended at the held ZMP (`state`;
+  /// the CoM and its velocity then do not keep the acceleration of a ZMP beyond the edge).
+  ZmpHold zmp_hold = ZmpHold::kZmp;
   /// How reactive stepping moves the steps: the paper's Algorithm 1, or the capture-point
   /// baseline (docs/engine.md).
   StepAdjustment step_adjustment = StepAdjustment::kAlgorithm1;
@@ -184,6 +191,7 @@ struct EngineParameters {
 inline constexpr std::array<std::string_view, 2> kStepAdjustmentNames{"algorithm1",
                                                                       "capture_point"};
 inline constexpr std::array<std::string_view, 3> kFeedbackNames{"paper", "authors", "velocity"};
+inline constexpr std::array<std::string_view, 2> kZmpHoldNames{"zmp", "state"};
 
 /// The declaration of every field (parameter_declaration.hpp).
 template <class V>
@@ -235,6 +243,10 @@ void visit(EngineParameters& p, V& v) {
            p.saturate_observed_zmp);
     v.choice("anti_windup", "the integral of the ZMP error while the ZMP is held (rstep)",
              p.anti_windup, kAntiWindupNames);
+    v.choice("zmp_hold",
+             "what the ZMP hold replaces in the observer's state: its ZMP, or the whole state "
+             "(as if the frame's input had ended at the held ZMP) (rstep)",
+             p.zmp_hold, kZmpHoldNames);
     v.choice("step_adjustment",
              "how reactive stepping moves steps: Algorithm 1 or the capture-point baseline",
              p.step_adjustment, kStepAdjustmentNames);
