@@ -10,8 +10,9 @@ get_filename_component(RSTEP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLU
 # executable may take files from several folders: its name, not its folder, gives the labels.
 #
 # Each test carries its executable's name without "test_" as label (`ctest -L engine_parts`),
-# its group's label and a timeout well above its longest run (the demo: about 70 s in Release,
-# minutes with ASan). Groups: unit (one unit each, fast: `ctest -L unit`), scenario (closed
+# its group's label and a timeout well above its longest run: 900 s, or RSTEP_TIMEOUT_<name>
+# (test_experiments: the demo takes about 110 s in Release and over 15 minutes with ASan, where
+# its MPC stage runs 20 to 30 times slower). Groups: unit (one unit each, fast: `ctest -L unit`), scenario (closed
 # loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package, python (the
 # Python module, tests/python), slow (over 20 s in Release).
 set(RSTEP_GROUPS_test_core unit)
@@ -38,6 +39,7 @@ set(RSTEP_GROUPS_test_mujoco_mpc mujoco mpc)
 set(RSTEP_GROUPS_test_mujoco mujoco)
 set(RSTEP_GROUPS_test_mujoco_video mujoco)
 set(RSTEP_GROUPS_test_mujoco_experiments mujoco scenario slow)
+set(RSTEP_TIMEOUT_test_experiments 2700)
 # The helpers of support/ are found by name ("temp_dir.hpp") from every folder.
 function(rstep_test name)
   add_executable(${name} ${ARGN})
@@ -46,7 +48,11 @@ function(rstep_test name)
   target_compile_options(${name} PRIVATE ${RSTEP_WARNINGS})
   target_compile_definitions(${name} PRIVATE RSTEP_SHARED_DIR="${RSTEP_SHARED_DIR}")
   string(REGEX REPLACE "^test_" "" label "${name}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  set(timeout 900)
+  if(DEFINED RSTEP_TIMEOUT_${name})
+    set(timeout ${RSTEP_TIMEOUT_${name}})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
   # The labels are set by a script that ctest reads after the discovered tests (a list does
   # not survive gtest_discover_tests' PROPERTIES): ${name}_TESTS holds their names.
   set(labels ${label} ${RSTEP_GROUPS_${name}})
