@@ -11,10 +11,10 @@ get_filename_component(RSTEP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLU
 #
 # Each test carries its executable's name without "test_" as label (`ctest -L engine_parts`),
 # its group's label and a timeout well above its longest run: 900 s, or RSTEP_TIMEOUT_<name>
-# (test_experiments: the demo takes about 110 s in Release and over 15 minutes with ASan, where
-# its MPC stage runs 20 to 30 times slower). Groups: unit (one unit each, fast: `ctest -L unit`), scenario (closed
-# loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package, python (the
-# Python module, tests/python), slow (over 20 s in Release).
+# (test_experiments: the demo takes about 2 minutes in Release and 18 with ASan, where its MPC
+# stage runs 20 to 30 times slower). Groups: unit (one unit each, fast: `ctest -L unit`),
+# scenario (closed loops on the LIPM robot), mpc, mujoco, cli (the program end to end), package,
+# python (the Python module, tests/python), slow (over 20 s in Release).
 set(RSTEP_GROUPS_test_core unit)
 set(RSTEP_GROUPS_test_realtime unit)
 set(RSTEP_GROUPS_test_allocation_counter unit)
