@@ -180,15 +180,17 @@ SimulationOptions profileOptions(RobotProfile profile) {
       o.fsr_noise = 0.005 * kGravity;  // 0.005 kg per FSR
       break;
     case RobotProfile::kSimRobot2016:
-      // ODE velocity motors (speed 20 x error, 16 / 24 N m), one 10 ms physics step per
-      // frame, soft contacts, exact sensors without delay, no FSR data.
+      // ODE velocity motors (speed 20 x error, 16 / 24 N m), soft contacts, exact sensors
+      // without delay, no FSR data. SimRobot took one 10 ms ODE step per frame, its motors
+      // constraints solved with the contacts; MuJoCo's velocity actuators at 10 ms chatter
+      // against the floor (standing, the sole force's std is 18 N of 52, the feet leave the
+      // ground), at 2 ms they do not (docs/simulation.md, "Robot profiles").
       o.model.servo = ServoModel::kVelocity;
-      o.model.timestep = 0.01;
+      o.model.timestep = 0.002;
       o.model.velocity_servo_gain = 20;
       o.model.velocity_servo_pitch_cap = 16;
       o.model.velocity_servo_roll_cap = 24;
-      // No joint damping but the motor's; the rotor's armature stays (without it MuJoCo's
-      // 10 ms step is unstable: the robot topples within 2 s).
+      // No joint damping but the motor's; the rotor's armature stays.
       o.model.damping = 0;
       o.fsr = false;
       break;

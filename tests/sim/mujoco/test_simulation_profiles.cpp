@@ -5,6 +5,8 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -167,14 +169,15 @@ TEST(MujocoProfiles, RealNaoLegJointsFollowAStepAsTheIdentifiedSecondOrderModel)
 
 TEST(MujocoProfiles, SimRobotVelocityServosLagAsAFirstOrderSystemOfTheirGain) {
   const ModelOptions o = mujoco::profileOptions(RobotProfile::kSimRobot2016).model;
-  EXPECT_EQ(o.timestep, 0.01);
+  EXPECT_EQ(o.timestep, 0.002);
   const mujoco::JointServos servos = mujoco::jointServos(naoV5(), o);
   EXPECT_EQ(servos[index(Joint::kLKneePitch)].torque_limit, 16.0);
   EXPECT_EQ(servos[index(Joint::kLHipRoll)].torque_limit, 24.0);
   // speed = 20 (target - q): a first-order lag of 1/20 s = 50 ms.
   const StepResponse r = stepResponse(o, Joint::kLKneePitch, 0.05, 0.3);
   const double tau = 1.0 / o.velocity_servo_gain;
-  for (const std::size_t k : {std::size_t{5}, std::size_t{10}, std::size_t{20}}) {
+  for (const double when : {0.05, 0.1, 0.2}) {
+    const auto k = static_cast<std::size_t>(std::lround(when / o.timestep));
     EXPECT_NEAR(r.q[k] / r.target, 1 - std::pow(1 - o.timestep / tau, static_cast<double>(k)), 0.05)
         << "at " << r.time[k] << " s";
   }
@@ -231,7 +234,21 @@ TEST(MujocoProfiles, EveryProfileStandsForTwoSecondsHoldingItsPose) {
     NaoSimulation sim = standingSimulation(o);
     const JointAngles pose = sim.jointAngles();
     const int frames = 200;
-    for (int k = 0; k < frames; ++k) sim.step(pose);
+    // The soles carry the weight steadily: no servo chattering against the floor (simrobot2016's
+    // velocity servos did at a 10 ms physics step: the feet left the ground).
+    const double weight = totalMass(naoV5()) * 9.80665;
+    double lightest = weight;
+    double heaviest = 0;
+    for (int k = 0; k < frames; ++k) {
+      sim.step(pose);
+      const std::array<double, kSideCount> f = sim.soleForce();
+      if (k >= frames / 2) {
+        lightest = std::min(lightest, f[0] + f[1]);
+        heaviest = std::max(heaviest, f[0] + f[1]);
+      }
+    }
+    EXPECT_GT(lightest, 0.8 * weight) << mujoco::name(p);
+    EXPECT_LT(heaviest, 1.2 * weight) << mujoco::name(p);
     EXPECT_FALSE(sim.fallen()) << mujoco::name(p);
     EXPECT_LT(sim.torsoTilt(), 0.1) << mujoco::name(p);
     // A profile with FSR data reads the robot's weight on them.
@@ -240,7 +257,7 @@ TEST(MujocoProfiles, EveryProfileStandsForTwoSecondsHoldingItsPose) {
       for (const double f : foot) total += f;
     }
     if (o.fsr) {
-      EXPECT_NEAR(total, totalMass(naoV5()) * 9.80665, 5.0) << mujoco::name(p);
+      EXPECT_NEAR(total, weight, 5.0) << mujoco::name(p);
     } else {
       EXPECT_EQ(total, 0.0) << mujoco::name(p);
     }
