@@ -228,9 +228,10 @@ int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotD
     mujoco::RobotProfile profile;
     const char* config;
   };
-  const Row profiles[] = {{mujoco::RobotProfile::kStiff, "data/engine/mujoco.yaml"},
-                          {mujoco::RobotProfile::kRealNao, "data/engine/mujoco_real_nao.yaml"},
-                          {mujoco::RobotProfile::kSimRobot2016, "data/engine/mujoco.yaml"}};
+  const Row profiles[] = {
+      {mujoco::RobotProfile::kStiff, "data/engine/mujoco.yaml"},
+      {mujoco::RobotProfile::kRealNao, "data/engine/mujoco_real_nao.yaml"},
+      {mujoco::RobotProfile::kSimRobot2016, "data/engine/mujoco_simrobot2016.yaml"}};
   std::vector<std::vector<std::string>> rows;
   for (const Row& r : profiles) {
     auto parameters = loadEngineParametersOr("", shippedFile(r.config));
@@ -262,8 +263,9 @@ int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotD
           "three simulated Naos (docs/simulation.md, \"Robot profiles\"): `stiff` (the first "
           "model), `real_nao` (servos fitted to the real Nao's identified joints: T 25 ms, "
           "damping ratio 0.8; 80 % of the stall torque; command latency, sensor delay and "
-          "noise) and `simrobot2016` (the paper's simulator: velocity servos, 10 ms step, no "
-          "FSR data). Servo gains of LKneePitch / LHipRoll.")
+          "noise) and `simrobot2016` (the paper's simulator: velocity servos, no FSR data, exact "
+          "sensors; its set has the authors' feedback structure). Servo gains of LKneePitch / "
+          "LHipRoll.")
       .table({"profile", "kp [N m/rad]", "torque limit [N m]", "command / sensor delay [frames]",
               "FSRs", "engine parameters", "10 s at 0.1 m/s", "steps", "average vx [m/s]"},
              rows);
@@ -326,6 +328,55 @@ int reportPushDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescr
   }
   return 0;
 }
+
+// The paper's experiments D and E on the paper's simulator (profile simrobot2016) with its
+// parameter set: the pendulum where the robot without reactive stepping falls in about a third
+// of the trials, and both feet square on the beam.
+int reportSimRobotDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot,
+                       const fs::path& dir, const std::optional<fs::path>& gnuplot) {
+  const char* file = "data/engine/mujoco_simrobot2016.yaml";
+  auto parameters = loadEngineParametersOr("", shippedFile(file));
+  if (!parameters) return fail(app, parameters.error(), kExitUsage);
+  ex::TrialExperimentOptions pendulum;
+  pendulum.experiment = ex::TrialExperiment::kPendulum;
+  pendulum.profile = mujoco::RobotProfile::kSimRobot2016;
+  pendulum.pendulum_momentum = 1.5;
+  pendulum.trials = 10;
+  pendulum.jobs = 2;
+  pendulum.parameters_source = std::string("`") + file + "`";
+  ex::TrialExperimentOptions beam = pendulum;
+  beam.experiment = ex::TrialExperiment::kBeam;
+  beam.beam_layout = ex::BeamLayout::kBothFeet;
+  const PushDemo demos[] = {
+      {"Experiment D: the pendulum at 1.5 N s", "simrobot2016-pendulum",
+       "`rstep experiment pendulum --profile simrobot2016 --config "
+       "data/engine/mujoco_simrobot2016.yaml --momentum 1.5 --trials 10 --jobs 2`: walking in "
+       "place, a 1 kg pendulum hits the chest from the front. The paper's 1.13 N s fells this "
+       "robot in no trial either way; at 1.5 N s, in 30 trials each way at seeds 1, 2 and 3, "
+       "0, 0 and 0 falls with reactive stepping against 13, 13 and 10 without (Fisher p 4.6e-5 "
+       "to 8e-4; docs/experiments.md, \"The paper's simulator\").",
+       pendulum},
+      {"Experiment E: both feet square on the beam", "simrobot2016-beam",
+       "`rstep experiment beam --layout both-feet --profile simrobot2016 --config "
+       "data/engine/mujoco_simrobot2016.yaml --jobs 2`: walking at 0.05 m/s onto a 5 mm bar "
+       "across the path. As in the paper, reactive stepping steps back off it; without it, and "
+       "without the observer, the robot falls (seeds 1 and 2: 0/10 against 10/10 and 10/10).",
+       beam},
+  };
+  md.heading(2, "The paper's simulator (simrobot2016): the pendulum and the beam")
+      .paragraph(
+          "The MuJoCo Nao with the profile of the paper's simulator (SimRobot 2016: velocity "
+          "servos of 20 x error capped at 16 / 24 N m, soft contacts, exact sensors without "
+          "delay, no FSR data; docs/simulation.md, \"Robot profiles\") and the engine with the "
+          "authors' feedback structure (engine.feedback: authors; docs/engine.md). On this robot "
+          "reactive stepping saves it where the paper says it does.");
+  for (const PushDemo& demo : demos) {
+    if (const int code = reportPushDemo(app, md, robot, *parameters, demo, dir, gnuplot)) {
+      return code;
+    }
+  }
+  return 0;
+}
 #endif
 
 // One push-recovery envelope of the demo: runs it on `plant`, writes its outputs into
@@ -360,7 +411,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
   count += 2;
 #endif
 #ifdef RSTEP_HAVE_MUJOCO
-  count += 3;
+  count += 4;
 #endif
   const int jobs = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
   const auto gnuplot = findGnuplotOrWarn();
@@ -602,7 +653,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 #endif
 
 #ifdef RSTEP_HAVE_MUJOCO
-  stage(count - 3, count,
+  stage(count - 4, count,
         "robot profiles of the MuJoCo Nao: a 10 s walk on each, pushes from the front on "
         "real_nao, the MPC beside the preview engine");
   {
@@ -613,7 +664,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 
   // Experiment C on the MuJoCo Nao with and without reactive stepping: the paper's push from the
   // front (one trial each way) and the push from behind that this model recovers from (ten).
-  stage(count - 2, count,
+  stage(count - 3, count,
         "walking engine on the MuJoCo Nao: pushes from the front and from behind, with and "
         "without reactive stepping");
   {
@@ -666,7 +717,7 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
 
     // The envelope on the MuJoCo Nao, coarser than the command's defaults so that it takes
     // well under a minute on two cores (the defaults: docs/experiments.md, "Envelope").
-    stage(count - 1, count,
+    stage(count - 2, count,
           "push-recovery envelope on the MuJoCo Nao (coarse: 4 directions x 4 phases, 0.25 N s)");
     ex::EnvelopeOptions options;
     options.directions = 4;
@@ -686,6 +737,10 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
             dir, gnuplot)) {
       return code;
     }
+    stage(count - 1, count,
+          "the paper's simulator (simrobot2016): the pendulum and the beam, with and without "
+          "reactive stepping");
+    if (const int code = reportSimRobotDemo(app, md, *robot, dir, gnuplot)) return code;
   }
 #endif
 

@@ -30,6 +30,23 @@ std::map<std::string, double> thresholdsFromTheFront(const std::vector<std::stri
   return sums;
 }
 
+// Falls by configuration, from the lines of a trials.csv (its header first).
+std::map<std::string, int> fallsByConfiguration(const std::vector<std::string>& csv) {
+  std::map<std::string, int> falls;
+  std::size_t fell = 0;
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    std::vector<std::string> f;
+    std::stringstream row(csv[i]);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    if (i == 0) {
+      while (fell < f.size() && f[fell] != "fell") ++fell;
+    } else if (fell < f.size()) {
+      falls[f[1]] += f[fell] == "1" ? 1 : 0;
+    }
+  }
+  return falls;
+}
+
 TEST(CliDemo, WritesTheReportWithProgress) {
   TempDir dir;
   const Outcome r = rstep("demo --out " + quote(dir.path()), kNoGnuplot);
@@ -99,6 +116,19 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(std::regex_search(report, std::regex(R"(\| stiff \|[^\n]*\| no fall \|)"))) << report;
   EXPECT_TRUE(std::regex_search(report, std::regex(R"(\| real_nao \|[^\n]*\| no fall \|)")))
       << report;
+  EXPECT_TRUE(std::regex_search(report, std::regex(R"(\| simrobot2016 \|[^\n]*\| no fall \|)")))
+      << report;
+  // The paper's simulator: reactive stepping saves the robot from the pendulum and on the beam
+  // (30 trials each way: 0 against 10 to 13 pendulum falls, 0 against 10 of 10 on the beam).
+  EXPECT_NE(report.find("The paper's simulator (simrobot2016)"), std::string::npos);
+  std::map<std::string, int> pendulum =
+      fallsByConfiguration(lines(readFile(dir / "simrobot2016-pendulum" / "trials.csv")));
+  EXPECT_LT(pendulum["reactive"], pendulum["no_reactive"]);
+  std::map<std::string, int> beam =
+      fallsByConfiguration(lines(readFile(dir / "simrobot2016-beam" / "trials.csv")));
+  EXPECT_LE(beam["reactive"], 2);
+  EXPECT_GE(beam["no_reactive"], 8);
+  EXPECT_GE(beam["no_observer"], 8);
   // Pushes from the front on real_nao: the legs' set with reactive stepping survives both, the
   // tilt model's set falls from both.
   EXPECT_TRUE(std::regex_search(

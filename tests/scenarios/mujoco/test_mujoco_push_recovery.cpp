@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "mujoco_test_support.hpp"
 #include "rstep/experiments/mujoco_experiment.hpp"
@@ -169,6 +170,44 @@ TEST(PushRecovery, OnTheRealNaoStepsThatTakeAFasterCorrectionNoLongerWorsenThePe
   const int steps = falls("/data/engine/mujoco_real_nao_steps.yaml");
   EXPECT_GE(legs, 6);
   EXPECT_LE(steps, 4);
+}
+
+// The simrobot2016 profile (the paper's simulator: velocity servos, no FSR data, exact sensors)
+// with its parameter set (the authors' feedback structure): it walks, and 1.5 N s from the front
+// at two moments of the envelope's grid is survived with reactive stepping and fells the robot
+// without it, and with the paper's feedback (mujoco.yaml) with reactive stepping too
+// (docs/experiments.md, "The paper's simulator").
+TEST(PushRecovery, OnThePapersSimulatorReactiveSteppingSavesTheRobotFromTheFront) {
+  auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) +
+                                             "/data/engine/mujoco_simrobot2016.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  ASSERT_EQ(loaded->feedback, FeedbackStructure::kAuthors);
+  const auto walk = [](const EngineParameters& p, const Eigen::Vector3d& speed,
+                       std::vector<mujoco::Push> pushes, bool reactive) {
+    ex::MujocoWalkOptions o;
+    o.profile = mujoco::RobotProfile::kSimRobot2016;
+    o.speed = speed;
+    o.duration = 7.5;
+    o.pushes = std::move(pushes);
+    o.reactive = reactive;
+    o.log = false;
+    auto result = ex::runMujocoWalk(naoV5(), p, o);
+    EXPECT_TRUE(result) << result.error().message();
+    return result ? result->summary.walk : ex::WalkSummary{};
+  };
+  for (const Eigen::Vector3d& speed : {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.05, 0)}) {
+    const ex::WalkSummary s = walk(*loaded, speed, {}, true);
+    EXPECT_FALSE(s.fell) << "speed " << speed.transpose() << " fell at " << s.fall_time;
+    EXPECT_GT(s.steps, 20);
+  }
+  for (const double time : {4.0, 4.25}) {
+    const std::vector<mujoco::Push> push{{time, {-15.0, 0.0, 0.0}, 0.1}};
+    const ex::WalkSummary with = walk(*loaded, {0.1, 0, 0}, push, true);
+    EXPECT_FALSE(with.fell) << "push at " << time << " s: fell at " << with.fall_time;
+    EXPECT_GT(with.modified_steps, 0) << time;
+    EXPECT_TRUE(walk(*loaded, {0.1, 0, 0}, push, false).fell) << time;
+    EXPECT_TRUE(walk(mujocoEngineParameters(), {0.1, 0, 0}, push, true).fell) << time;
+  }
 }
 
 }  // namespace
