@@ -113,13 +113,19 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
   const fs::path robot_file = f.robot.empty() ? defaultRobotFile() : fs::path(f.robot);
   auto robot = config::loadRobotDescription(robot_file);
   if (!robot) return fail(app, robot.error(), kExitUsage);
-  auto loaded =
-      loadEngineParametersOr(f.config, mujoco_plant ? defaultMujocoEngineFile() : fs::path());
+#ifdef RSTEP_HAVE_MUJOCO
+  const std::string& profile = f.profile;
+#else
+  const std::string profile = "stiff";
+#endif
+  auto loaded = loadEngineParametersOr(
+      f.config, mujoco_plant ? defaultMujocoEngineFile(profile) : fs::path());
   if (!loaded) return fail(app, loaded.error(), kExitUsage);
   EngineParameters parameters = *loaded;
   options.parameters_source =
-      f.config.empty() ? (mujoco_plant ? "`data/engine/mujoco.yaml`" : "the library defaults")
-                       : "`" + f.config + "`";
+      f.config.empty()
+          ? (mujoco_plant ? "`" + mujocoEngineSet(profile) + "`" : "the library defaults")
+          : "`" + f.config + "`";
 
   ex::EnvelopePlant plant;
   if (!mujoco_plant) {
@@ -269,8 +275,9 @@ Command addEnvelopeCommand(CLI::App& experiment) {
       ->capture_default_str();
   app->add_option("--out", f->out, "output directory")->capture_default_str()->type_name("DIR");
   app->add_option("--config", f->config,
-                  "engine parameters (YAML); default: the library's (lipm), "
-                  "data/engine/mujoco.yaml (mujoco)")
+                  "engine parameters (YAML); default: the library's (lipm), the robot profile's "
+                  "set (mujoco: data/engine/mujoco.yaml, mujoco_real_nao.yaml, "
+                  "mujoco_simrobot2016.yaml)")
       ->type_name("FILE");
   app->add_option("--robot", f->robot, "robot description (default data/robots/nao_v5.yaml)")
       ->type_name("FILE");

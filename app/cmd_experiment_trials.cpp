@@ -168,11 +168,11 @@ int runTrials(const CLI::App& app, ex::TrialExperiment experiment, const TrialFl
   const fs::path robot_file = f.robot.empty() ? defaultRobotFile() : fs::path(f.robot);
   auto robot = config::loadRobotDescription(robot_file);
   if (!robot) return fail(app, robot.error(), kExitUsage);
-  auto loaded = loadEngineParametersOr(f.config, defaultMujocoEngineFile());
+  auto loaded = loadEngineParametersOr(f.config, defaultMujocoEngineFile(f.profile));
   if (!loaded) return fail(app, loaded.error(), kExitUsage);
   const EngineParameters parameters = *loaded;
   options.parameters_source =
-      "`" + (f.config.empty() ? std::string("data/engine/mujoco.yaml") : f.config) + "`";
+      "`" + (f.config.empty() ? mujocoEngineSet(f.profile) : f.config) + "`";
   const std::string name = ex::trialExperimentName(experiment);
   if (f.video) {
     if (auto why = videoUnavailable("--video", "", "rstep experiment " + name + " --video ...")) {
@@ -269,7 +269,8 @@ Command addTrialCommand(CLI::App& experiment, ex::TrialExperiment kind,
   app->add_option("--out", f->out, "output directory (default out/experiment-" + name + ")")
       ->type_name("DIR");
   app->add_option("--config", f->config,
-                  "engine parameters (YAML); default: data/engine/mujoco.yaml")
+                  "engine parameters (YAML); default: the robot profile's set "
+                  "(data/engine/mujoco.yaml, mujoco_real_nao.yaml, mujoco_simrobot2016.yaml)")
       ->type_name("FILE");
   app->add_option("--robot", f->robot, "robot description (default data/robots/nao_v5.yaml)")
       ->type_name("FILE");

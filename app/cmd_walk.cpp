@@ -43,7 +43,15 @@ fs::path shippedFile(const fs::path& relative) {
 
 fs::path defaultRobotFile() { return shippedFile("data/robots/nao_v5.yaml"); }
 
-fs::path defaultMujocoEngineFile() { return shippedFile("data/engine/mujoco.yaml"); }
+std::string mujocoEngineSet(std::string_view profile) {
+  if (profile == "real_nao") return "data/engine/mujoco_real_nao.yaml";
+  if (profile == "simrobot2016") return "data/engine/mujoco_simrobot2016.yaml";
+  return "data/engine/mujoco.yaml";
+}
+
+fs::path defaultMujocoEngineFile(std::string_view profile) {
+  return shippedFile(mujocoEngineSet(profile));
+}
 
 Expected<EngineParameters> loadEngineParametersOr(const std::string& config,
                                                   const fs::path& fallback) {
@@ -528,7 +536,8 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("FILE");
   app->add_option("--config", o->config,
                   "engine parameters (YAML, e.g. data/engine/default.yaml); default: the "
-                  "library's (lipm), data/engine/mujoco.yaml (mujoco)")
+                  "library's (lipm), the robot profile's set (mujoco: data/engine/mujoco.yaml, "
+                  "mujoco_real_nao.yaml, mujoco_simrobot2016.yaml)")
       ->type_name("FILE");
   app->add_option("--out", o->out, "output directory (created)")
       ->capture_default_str()
@@ -616,9 +625,14 @@ Command addWalkCommand(CLI::App& parent) {
                       kExitUsage);
 #endif
         }
-        // The MuJoCo plant's default is its own parameter set (docs/engine.md).
-        auto loaded = loadEngineParametersOr(o->config,
-                                             mujoco_plant ? defaultMujocoEngineFile() : fs::path());
+    // The MuJoCo plant's default is its robot profile's parameter set (docs/engine.md).
+#ifdef RSTEP_HAVE_MUJOCO
+        const std::string& profile = o->mujoco.profile;
+#else
+        const std::string profile = "stiff";
+#endif
+        auto loaded = loadEngineParametersOr(
+            o->config, mujoco_plant ? defaultMujocoEngineFile(profile) : fs::path());
         if (!loaded) return fail(*app, loaded.error(), kExitUsage);
         const EngineParameters parameters = *loaded;
 #ifdef RSTEP_HAVE_MUJOCO

@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rstep/core/common/expected.hpp"
@@ -106,8 +107,12 @@ std::string describeOutputs(const experiments::LipmOutputs& outputs);
 std::filesystem::path shippedFile(const std::filesystem::path& relative);
 /// The robot description shipped with rstep: ./data/robots/nao_v5.yaml, else the source tree's.
 std::filesystem::path defaultRobotFile();
-/// The engine parameters of every MuJoCo run (data/engine/mujoco.yaml, found the same way).
-std::filesystem::path defaultMujocoEngineFile();
+/// The engine parameter set of a robot profile of the MuJoCo Nao, relative to the shipped tree
+/// (docs/simulation.md, "Robot profiles"): data/engine/mujoco.yaml (stiff, and any other name),
+/// mujoco_real_nao.yaml (real_nao), mujoco_simrobot2016.yaml (simrobot2016).
+std::string mujocoEngineSet(std::string_view profile);
+/// The default engine parameters of a MuJoCo run on `profile` (its set, found as shippedFile).
+std::filesystem::path defaultMujocoEngineFile(std::string_view profile = "stiff");
 /// The engine parameters of `config` (a YAML file); when it is empty those of `fallback`, when
 /// that is empty too the library's defaults. Errors name the file.
 Expected<EngineParameters> loadEngineParametersOr(const std::string& config,

@@ -47,6 +47,31 @@ TEST(CliExperiment, TheTrialExperimentsCompareTheConfigurationsTheyAreGiven) {
   EXPECT_FALSE(fs::exists(dir.path() / "bad"));
 }
 
+// Without --config a MuJoCo run takes its robot profile's parameter set (docs/simulation.md,
+// "Robot profiles"); --config replaces it.
+TEST(CliExperiment, EachRobotProfileWalksWithItsOwnParameterSetByDefault) {
+  TempDir dir;
+  const std::pair<const char*, const char*> sets[] = {
+      {"stiff", "data/engine/mujoco.yaml"},
+      {"real_nao", "data/engine/mujoco_real_nao.yaml"},
+      {"simrobot2016", "data/engine/mujoco_simrobot2016.yaml"},
+      {"simrobot2016 --config " RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml",
+       RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml"}};
+  int run = 0;
+  for (const auto& [profile, set] : sets) {
+    const fs::path out = dir.path() / std::to_string(run++);
+    const Outcome r = rstep(std::string("experiment push --configurations reactive --trials 1 "
+                                        "--time 1 --duration 1.5 --jobs 1 --profile ") +
+                                profile + " --out " + quote(out),
+                            kNoGnuplot);
+    ASSERT_EQ(r.exit_code, 0) << profile << ": " << r.err;
+    const std::string results = readFile(out / "results.md");
+    EXPECT_NE(results.find(std::string("engine parameters: `") + set), std::string::npos)
+        << profile << "\n"
+        << results;
+  }
+}
+
 TEST(CliExperiment, APushExperimentWritesTrialsResultsAndPlots) {
   TempDir dir;
   const fs::path out = dir.path() / "push";
