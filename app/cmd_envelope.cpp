@@ -114,17 +114,17 @@ int runEnvelopeCommand(const CLI::App& app, EnvelopeFlags f) {
   auto robot = config::loadRobotDescription(robot_file);
   if (!robot) return fail(app, robot.error(), kExitUsage);
 #ifdef RSTEP_HAVE_MUJOCO
-  const std::string& profile = f.profile;
+  const std::string& profile_name = f.profile;
 #else
-  const std::string profile = "stiff";
+  const std::string profile_name = "stiff";
 #endif
   auto loaded = loadEngineParametersOr(
-      f.config, mujoco_plant ? defaultMujocoEngineFile(profile) : fs::path());
+      f.config, mujoco_plant ? defaultMujocoEngineFile(profile_name) : fs::path());
   if (!loaded) return fail(app, loaded.error(), kExitUsage);
   EngineParameters parameters = *loaded;
   options.parameters_source =
       f.config.empty()
-          ? (mujoco_plant ? "`" + mujocoEngineSet(profile) + "`" : "the library defaults")
+          ? (mujoco_plant ? "`" + mujocoEngineSet(profile_name) + "`" : "the library defaults")
           : "`" + f.config + "`";
 
   ex::EnvelopePlant plant;

@@ -625,14 +625,14 @@ Command addWalkCommand(CLI::App& parent) {
                       kExitUsage);
 #endif
         }
-    // The MuJoCo plant's default is its robot profile's parameter set (docs/engine.md).
 #ifdef RSTEP_HAVE_MUJOCO
-        const std::string& profile = o->mujoco.profile;
+        const std::string& profile_name = o->mujoco.profile;
 #else
-        const std::string profile = "stiff";
+        const std::string profile_name = "stiff";
 #endif
+        // The MuJoCo plant's default is its robot profile's parameter set (docs/simulation.md).
         auto loaded = loadEngineParametersOr(
-            o->config, mujoco_plant ? defaultMujocoEngineFile(profile) : fs::path());
+            o->config, mujoco_plant ? defaultMujocoEngineFile(profile_name) : fs::path());
         if (!loaded) return fail(*app, loaded.error(), kExitUsage);
         const EngineParameters parameters = *loaded;
 #ifdef RSTEP_HAVE_MUJOCO
