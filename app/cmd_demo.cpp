@@ -224,36 +224,29 @@ int reportMpcMujocoDemo(const CLI::App& app, ex::MarkdownReport& md,
 // The MuJoCo Nao's robot profiles: their servos as the model has them, and a 10 s walk of each
 // with its parameter set.
 int reportProfilesDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot) {
-  struct Row {
-    mujoco::RobotProfile profile;
-    const char* config;
-  };
-  const Row profiles[] = {
-      {mujoco::RobotProfile::kStiff, "data/engine/mujoco.yaml"},
-      {mujoco::RobotProfile::kRealNao, "data/engine/mujoco_real_nao.yaml"},
-      {mujoco::RobotProfile::kSimRobot2016, "data/engine/mujoco_simrobot2016.yaml"}};
   std::vector<std::vector<std::string>> rows;
-  for (const Row& r : profiles) {
-    auto parameters = loadEngineParametersOr("", shippedFile(r.config));
+  for (const mujoco::RobotProfile profile : mujoco::kRobotProfiles) {
+    const std::string config = mujocoEngineSet(mujoco::name(profile));
+    auto parameters = loadEngineParametersOr("", shippedFile(config));
     if (!parameters) return fail(app, parameters.error(), kExitUsage);
-    const mujoco::SimulationOptions so = mujoco::profileOptions(r.profile);
+    const mujoco::SimulationOptions so = mujoco::profileOptions(profile);
     const mujoco::JointServos servos = mujoco::jointServos(robot, so.model);
     const mujoco::JointServo& knee = servos[index(Joint::kLKneePitch)];
     const mujoco::JointServo& roll = servos[index(Joint::kLHipRoll)];
     ex::MujocoWalkOptions walk;
-    walk.profile = r.profile;
+    walk.profile = profile;
     walk.log = false;
     auto walked = ex::runMujocoWalk(robot, *parameters, walk);
     if (!walked) return fail(app, walked.error(), kExitFailure);
     const ex::WalkSummary& w = walked->summary.walk;
     const bool velocity = so.model.servo == mujoco::ServoModel::kVelocity;
     rows.push_back(
-        {std::string(mujoco::name(r.profile)),
+        {std::string(mujoco::name(profile)),
          velocity ? "velocity, " + number(so.model.velocity_servo_gain, 3) + " 1/s x error"
                   : number(knee.kp, 3) + " / " + number(roll.kp, 3),
          number(knee.torque_limit, 3) + " / " + number(roll.torque_limit, 3),
          std::to_string(so.command_delay_frames) + " / " + std::to_string(so.delay_frames),
-         so.fsr ? "yes" : "no", std::string("`") + r.config + "`",
+         so.fsr ? "yes" : "no", "`" + config + "`",
          w.fell ? "fell at " + number(w.fall_time, 3) + " s" : "no fall", std::to_string(w.steps),
          number(w.average_speed.x(), 3)});
   }
@@ -334,7 +327,7 @@ int reportPushDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescr
 // of the trials, and both feet square on the beam.
 int reportSimRobotDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDescription& robot,
                        const fs::path& dir, const std::optional<fs::path>& gnuplot) {
-  const char* file = "data/engine/mujoco_simrobot2016.yaml";
+  const std::string file = mujocoEngineSet(mujoco::name(mujoco::RobotProfile::kSimRobot2016));
   auto parameters = loadEngineParametersOr("", shippedFile(file));
   if (!parameters) return fail(app, parameters.error(), kExitUsage);
   ex::TrialExperimentOptions pendulum;
@@ -343,7 +336,7 @@ int reportSimRobotDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotD
   pendulum.pendulum_momentum = 1.5;
   pendulum.trials = 10;
   pendulum.jobs = 2;
-  pendulum.parameters_source = std::string("`") + file + "`";
+  pendulum.parameters_source = "`" + file + "`";
   ex::TrialExperimentOptions beam = pendulum;
   beam.experiment = ex::TrialExperiment::kBeam;
   beam.beam_layout = ex::BeamLayout::kBothFeet;

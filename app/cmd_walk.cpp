@@ -44,9 +44,15 @@ fs::path shippedFile(const fs::path& relative) {
 fs::path defaultRobotFile() { return shippedFile("data/robots/nao_v5.yaml"); }
 
 std::string mujocoEngineSet(std::string_view profile) {
-  if (profile == "real_nao") return "data/engine/mujoco_real_nao.yaml";
-  if (profile == "simrobot2016") return "data/engine/mujoco_simrobot2016.yaml";
+#ifdef RSTEP_HAVE_MUJOCO
+  // An unknown name is refused where the profile is used, naming --profile.
+  const auto parsed = mujoco::parseRobotProfile(profile);
+  return std::string("data/engine/") +
+         ex::profileParameterFile(parsed ? *parsed : mujoco::RobotProfile::kStiff);
+#else
+  (void)profile;
   return "data/engine/mujoco.yaml";
+#endif
 }
 
 fs::path defaultMujocoEngineFile(std::string_view profile) {

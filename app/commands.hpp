@@ -107,9 +107,8 @@ std::string describeOutputs(const experiments::LipmOutputs& outputs);
 std::filesystem::path shippedFile(const std::filesystem::path& relative);
 /// The robot description shipped with rstep: ./data/robots/nao_v5.yaml, else the source tree's.
 std::filesystem::path defaultRobotFile();
-/// The engine parameter set of a robot profile of the MuJoCo Nao, relative to the shipped tree
-/// (docs/simulation.md, "Robot profiles"): data/engine/mujoco.yaml (stiff, and any other name),
-/// mujoco_real_nao.yaml (real_nao), mujoco_simrobot2016.yaml (simrobot2016).
+/// The engine parameter set of a robot profile of the MuJoCo Nao (by its name; any other name:
+/// stiff's), relative to the shipped tree: "data/engine/" + experiments::profileParameterFile.
 std::string mujocoEngineSet(std::string_view profile);
 /// The default engine parameters of a MuJoCo run on `profile` (its set, found as shippedFile).
 std::filesystem::path defaultMujocoEngineFile(std::string_view profile = "stiff");

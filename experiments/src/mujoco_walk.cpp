@@ -90,6 +90,18 @@ void setSensorDelay(int frames, MujocoWalkOptions& options, EngineParameters& pa
   parameters.sensors.delay_frames = frames;
 }
 
+const char* profileParameterFile(mujoco::RobotProfile profile) noexcept {
+  switch (profile) {
+    case mujoco::RobotProfile::kStiff:
+      break;
+    case mujoco::RobotProfile::kRealNao:
+      return "mujoco_real_nao.yaml";
+    case mujoco::RobotProfile::kSimRobot2016:
+      return "mujoco_simrobot2016.yaml";
+  }
+  return "mujoco.yaml";
+}
+
 std::optional<Error> validate(const MujocoWalkOptions& o) {
   for (int i = 0; i < 3; ++i) {
     if (auto e = checkRange("--speed[" + std::to_string(i) + "]", o.speed(i), -10, 10,

@@ -39,9 +39,18 @@ bool mujocoPlant(const std::string& plant) {
 #endif
 }
 
-/// The engine parameters' default of a plant: the library's (lipm), data/engine/mujoco.yaml.
-std::filesystem::path defaultParameterFile(bool mujoco) {
-  return mujoco ? shippedFile("engine/mujoco.yaml") : std::filesystem::path();
+/// The engine parameters' default of a plant: the library's (lipm), the robot profile's set
+/// (mujoco), as on the command line. An unknown profile is refused where it is used.
+std::filesystem::path defaultParameterFile(bool mujoco, const std::string& profile = "stiff") {
+  if (!mujoco) return {};
+#ifdef RSTEP_HAVE_MUJOCO
+  const auto parsed = mujoco::parseRobotProfile(profile);
+  return shippedFile(std::string("engine/") +
+                     ex::profileParameterFile(parsed ? *parsed : mujoco::RobotProfile::kStiff));
+#else
+  (void)profile;
+  return shippedFile("engine/mujoco.yaml");
+#endif
 }
 
 /// The value of run() (a long run: the GIL released while it goes), or a ValueError.
@@ -112,7 +121,7 @@ py::dict walk(const std::string& plant, const Eigen::Vector3d& speed, double dur
   options.log = log;
   raiseIf(ex::validate(options));
   const RobotDescription description = robotFrom(robot);
-  EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(mujoco));
+  EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(mujoco, profile));
   py::dict out;
   if (!mujoco) {
     const ex::WalkResult r = released([&] { return ex::runLipmWalk(description, p, options); });
@@ -183,7 +192,7 @@ py::dict envelope(const std::string& plant_name, const Eigen::Vector3d& speed,
   options.parameters_source = "the Python module's parameters";
   raiseIf(ex::validate(options));
   const RobotDescription description = robotFrom(robot);
-  EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(mujoco));
+  EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(mujoco, profile));
   ex::EnvelopePlant plant;
   if (!mujoco) {
     ex::WalkOptions walk;
@@ -286,7 +295,7 @@ py::dict experiment(const std::string& name, std::optional<int> trials, std::uin
       break;
   }
   const RobotDescription description = robotFrom(robot);
-  const EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(true));
+  const EngineParameters p = engineParametersFrom(parameters, defaultParameterFile(true, profile));
   options.parameters_source = "the Python module's parameters";
   raiseIf(ex::validate(options, p));
   const ex::TrialExperimentResult r =

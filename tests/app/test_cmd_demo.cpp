@@ -17,14 +17,20 @@ namespace {
 using namespace rstep::test;  // NOLINT(google-build-using-namespace): the helpers of cli_support
 using rstep::test::rstep;     // hides the namespace rstep for unqualified calls
 
+// The cells of one CSV line.
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream row(line);
+  for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+  return f;
+}
+
 // The sum of the thresholds at 180 deg (from the front) by configuration, from the lines of an
 // envelope.csv (its header first).
 std::map<std::string, double> thresholdsFromTheFront(const std::vector<std::string>& csv) {
   std::map<std::string, double> sums;
   for (std::size_t i = 1; i < csv.size(); ++i) {
-    std::vector<std::string> f;
-    std::stringstream row(csv[i]);
-    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    const std::vector<std::string> f = cells(csv[i]);
     if (f.size() > 7 && f[1] == "180") sums[f[0]] += std::stod(f[7]);  // threshold_ns
   }
   return sums;
@@ -35,9 +41,7 @@ std::map<std::string, int> fallsByConfiguration(const std::vector<std::string>& 
   std::map<std::string, int> falls;
   std::size_t fell = 0;
   for (std::size_t i = 0; i < csv.size(); ++i) {
-    std::vector<std::string> f;
-    std::stringstream row(csv[i]);
-    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    const std::vector<std::string> f = cells(csv[i]);
     if (i == 0) {
       while (fell < f.size() && f[fell] != "fell") ++fell;
     } else if (fell < f.size()) {

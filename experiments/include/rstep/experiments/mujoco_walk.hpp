@@ -75,6 +75,12 @@ struct MujocoWalkOptions {
 /// The simulation's own options are checked by runMujocoWalk (mujoco::validate).
 std::optional<Error> validate(const MujocoWalkOptions& options);
 
+/// The engine parameter set shipped for a robot profile, a file of data/engine/
+/// (docs/simulation.md, "Robot profiles"): mujoco.yaml (stiff), mujoco_real_nao.yaml,
+/// mujoco_simrobot2016.yaml. The command line and the Python module take it when no parameters are
+/// given.
+const char* profileParameterFile(mujoco::RobotProfile profile) noexcept;
+
 /// A sensor delay given for a walk (`--delay`): the simulated sensors' and the one the engine
 /// compensates (sensors.delay_frames), both `frames`.
 void setSensorDelay(int frames, MujocoWalkOptions& options, EngineParameters& parameters);
