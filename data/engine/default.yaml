@@ -21,6 +21,7 @@ step_modifier:                  # Algorithm 1
   min_lead: 4                   # frames, a step absorbs only if it begins at least this many frames ahead (t0 >= min_lead)
   max_lead: 0                   # frames, a step further ahead than this does not absorb (0: N - 1)
   dead_band: 0                  # m, amounts |Ge(t0) e| at or below this are not applied (0: the paper; rstep)
+  at_bound: defer               # defer | fill: an amount that would take |s_k| past mmax: deferred to a later step (the paper), or the step filled up to its bound (rstep)
 walking:                        # the pattern and ZMP generators
   frame_period: 0.01            # s, control period; equals preview.dt
   step_duration: 0.25           # s, one step, touch-down to touch-down, at least 3 frames (two steps: one cycle)

@@ -6,6 +6,11 @@
 
 namespace rstep {
 
+namespace {
+// A step within this of its bound is full (AtBound::kFill): no sub-micrometre moves every frame.
+constexpr double kFullStep = 1e-6;
+}  // namespace
+
 std::optional<Error> validate(const StepModifierParameters& p, int preview) {
   if (auto e = checkDeclared(p, "step_modifier")) return e;
   const std::string window = "2.." + std::to_string(preview + 1) +
@@ -86,10 +91,16 @@ Decision StepModifier::decide(std::int64_t now, const std::array<Eigen::Vector3d
       const double m = gains_->ge(static_cast<int>(t0)).dot(e[ax]);  // Theorem 1, eq. (26)
       if (std::abs(m) <= parameters_.dead_band) break;  // a small error: the controller's
       double& s = tracked_steps_[static_cast<std::size_t>(k)].sum[ax];
-      if (std::abs(s + m) > parameters_.mmax(axis)) continue;  // too large for step k: defer
-      s += m;
+      double amount = m;
+      if (std::abs(s + m) > parameters_.mmax(axis)) {
+        if (parameters_.at_bound == AtBound::kDefer) continue;  // too large for step k: defer
+        // kFill: what is left of the bound in m's direction; a full step defers.
+        amount = std::copysign(parameters_.mmax(axis), m) - s;
+        if (amount * m <= 0 || std::abs(amount) < kFullStep) continue;
+      }
+      s += amount;
       decision.items[static_cast<std::size_t>(decision.count++)] =
-          Modification{step.id, k, axis, static_cast<int>(t0), step.begin_frame, m};
+          Modification{step.id, k, axis, static_cast<int>(t0), step.begin_frame, amount, m};
       break;
     }
   }

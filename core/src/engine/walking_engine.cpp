@@ -652,7 +652,7 @@ void WalkingEngine::Impl::adjustToCapturePoint(
     if (!std::isfinite(amount) || std::abs(amount) <= parameters.modifier.dead_band) continue;
     if (parameters.ik_veto && ikVeto(plan.step(i), plan.step(i - 1), axis, amount)) continue;
     decision.items[static_cast<std::size_t>(decision.count++)] =
-        Modification{next.id, 0, axis, static_cast<int>(t0), next.begin_frame, amount};
+        Modification{next.id, 0, axis, static_cast<int>(t0), next.begin_frame, amount, amount};
   }
   applyOwnDecision(decision);
 }
@@ -670,9 +670,10 @@ void WalkingEngine::Impl::stepsAbsorb(int count,
   applyOwnDecision(decision);
   for (int i = first; i < signals.modification_count; ++i) {
     const AppliedModification& a = signals.modifications[static_cast<std::size_t>(i)];
-    if (a.decided.amount == 0 || a.applied == 0) continue;
+    if (a.decided.wanted == 0 || a.applied == 0) continue;
     AxisController& axis = controller.axis(a.decided.axis);
-    const double share = a.applied / a.decided.amount;
+    // Of the amount Ge(t0) e the error asked for (more than the step got if filled to its bound).
+    const double share = a.applied / a.decided.wanted;
     const Eigen::Vector3d part = share * e_com[static_cast<std::size_t>(a.decided.axis)];
     axis.setObservedState(axis.observedState() + part);
     absorbed[static_cast<std::size_t>(a.decided.axis)] += part;  // a correction of this frame

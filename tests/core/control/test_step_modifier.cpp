@@ -251,6 +251,44 @@ TEST(StepModifier, MmaxBoundsTheRunningSumAndDefers) {
   EXPECT_GT(std::abs(s0[1]), 0.5 * p.mmax(1));
 }
 
+// at_bound: fill (rstep): an amount beyond the bound moves the step to its bound at once, with
+// the wanted amount reported for the share; a full step defers to the next, which fills too.
+TEST(StepModifier, FillTakesStepsToTheirBoundWhereDeferTakesNothing) {
+  StepModifierParameters p = wide();
+  p.kmax = 2;
+  p.mmax = Eigen::Vector2d(0.005, 0.003);
+  const Errors e = comErrors(-0.004, 0.003);  // a push: Ge(t0) e is centimetres
+  const std::vector<PlannedStep> steps{step(1, 120), step(2, 145)};
+  for (int a = 0; a < 2; ++a) {
+    ASSERT_GT(std::abs(ge(20, e[static_cast<std::size_t>(a)])), p.mmax(a));
+  }
+  StepModifier defer = makeModifier(p);
+  EXPECT_EQ(defer.decide(100, e, steps).count, 0) << "the paper: too large for both steps";
+
+  p.at_bound = AtBound::kFill;
+  StepModifier fill = makeModifier(p);
+  for (int frame = 0; frame < 3; ++frame) {
+    const std::int64_t now = 100 + frame;
+    const Decision d = fill.decide(now, e, steps);
+    ASSERT_EQ(d.count, frame < 2 ? 2 : 0) << "frame " << frame << ": both steps are full";
+    for (int i = 0; i < d.count; ++i) {
+      const Modification& m = d.items[static_cast<std::size_t>(i)];
+      const auto a = static_cast<std::size_t>(m.axis);
+      EXPECT_EQ(m.step_id, frame + 1) << "step 1 first, then step 2";
+      EXPECT_DOUBLE_EQ(m.amount, std::copysign(p.mmax(m.axis), m.wanted)) << "to the bound";
+      EXPECT_EQ(m.wanted, ge(static_cast<int>(m.from_frame - now), e[a])) << "Ge(t0) e";
+      EXPECT_EQ(std::abs(fill.sum(m.step_id, m.axis)), p.mmax(m.axis));
+    }
+  }
+  // An amount within the bound is applied whole, as the paper's.
+  StepModifier small = makeModifier(p);
+  const Errors tiny = comErrors(-0.0001, 0.0);
+  const Decision d = small.decide(100, tiny, steps);
+  ASSERT_EQ(d.count, 1);
+  EXPECT_EQ(d.items[0].amount, ge(20, tiny[0]));
+  EXPECT_EQ(d.items[0].wanted, d.items[0].amount);
+}
+
 // mmax = 0: nothing is ever modified.
 TEST(StepModifier, ZeroMmaxModifiesNothing) {
   StepModifierParameters p = wide();
@@ -447,7 +485,7 @@ class Algorithm1Model {
         if (std::abs(s + m) > p_.mmax(axis)) continue;
         s += m;
         out.push_back(Modification{steps[k].id, static_cast<int>(k), axis, static_cast<int>(t0),
-                                   steps[k].begin_frame, m});
+                                   steps[k].begin_frame, m, m});
         break;
       }
     }

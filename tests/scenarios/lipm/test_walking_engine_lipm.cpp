@@ -182,6 +182,37 @@ TEST(WalkingEngine, TheCapturePointBaselineCatchesAPushFromTheFrontThatAlgorithm
   }
 }
 
+TEST(WalkingEngine, FillingAStepToItsBoundCatchesAPushThatDeferringDropsEntirely) {
+  // 2.4 N s from the front at 3.15 s (rstep walk --plant lipm --push 3.15:-24,0): Algorithm 1 as
+  // published asks the next step for more than mmax's 5 cm in the frames after the push and
+  // defers it each time (kmax 1: to no step), so the robot falls; step_modifier.at_bound: fill
+  // moves the step to its bound at once and the robot walks on (docs/engine.md).
+  WalkOptions options;
+  options.duration = 8.0;
+  options.pushes = {sim::Push{sim::PushKind::kForce, 3.15, {-24.0, 0.0}, 0.1}};
+  EngineParameters parameters;
+  auto deferred = experiments::runLipmWalk(test::naoV5(), parameters, options);
+  parameters.modifier.at_bound = AtBound::kFill;
+  auto filled = experiments::runLipmWalk(test::naoV5(), parameters, options);
+  ASSERT_TRUE(deferred && filled);
+  EXPECT_TRUE(deferred->summary.fell);
+  EXPECT_FALSE(filled->summary.fell) << "fell at " << filled->summary.fall_time;
+  // The first step after the push reaches the bound: the sum of its moves is -mmax.
+  std::int64_t first = -1;
+  double moved = 0;
+  for (const experiments::WalkRow& row : filled->rows) {
+    if (row.signals.time <= 3.15) continue;
+    for (int i = 0; i < row.signals.modification_count; ++i) {
+      const AppliedModification& m = row.signals.modifications[static_cast<std::size_t>(i)];
+      if (m.decided.axis != 0) continue;
+      if (first < 0) first = m.decided.step_id;
+      if (m.decided.step_id == first) moved += m.applied;
+    }
+  }
+  EXPECT_NEAR(moved, -parameters.modifier.mmax(0), 1e-9);
+  EXPECT_NEAR(filled->summary.average_speed.x(), 0.1, 0.03);
+}
+
 TEST(WalkingEngine, WithSensorNoiseReactiveSteppingKeepsTheRobotUp) {
   // data/engine/lipm_noise.yaml with 1 mm CoM and 2 mm ZMP noise and 3 frames of delay: walking
   // in place, the robot falls without reactive stepping (at 8.45 s, seed 3) and not with it; a

@@ -16,6 +16,13 @@
 
 namespace rstep {
 
+/// What Algorithm 1 does with an amount that would take a step past its bound mmax.
+enum class AtBound : std::uint8_t {
+  kDefer,  ///< the step takes nothing, the next of kmax may (the paper)
+  kFill,   ///< the step takes what fits up to its bound; a full step defers (rstep)
+};
+inline constexpr std::array<std::string_view, 2> kAtBoundNames{"defer", "fill"};
+
 /// Parameters of Algorithm 1. docs/parameters.md has units, defaults and ranges.
 struct StepModifierParameters {
   static constexpr int kMaxSteps = 16;  ///< upper bound of kmax (fixed storage)
@@ -31,6 +38,9 @@ struct StepModifierParameters {
   /// absorbs such errors as the paper's controller without Algorithm 1 does. 0: every error
   /// moves steps (the paper). An rstep addition against steady observer errors (docs/engine.md).
   double dead_band = 0.0;
+  /// A large error (a push) asks a step for more than mmax at once: the paper defers it, so
+  /// the step takes nothing; kFill moves the step to its bound (docs/engine.md, an rstep addition).
+  AtBound at_bound = AtBound::kDefer;
 };
 
 /// The declaration of every field (parameter_declaration.hpp). The window's bounds depend on
@@ -53,6 +63,10 @@ void visit(StepModifierParameters& p, V& v) {
   v.number({"dead_band", "m", Range::closed(0, 1),
             "amounts |Ge(t0) e| at or below this are not applied (0: the paper; rstep)"},
            p.dead_band);
+  v.choice("at_bound",
+           "an amount that would take |s_k| past mmax: deferred to a later step (the paper), or "
+           "the step filled up to its bound (rstep)",
+           p.at_bound, kAtBoundNames);
 }
 
 /// One modification decided by Algorithm 1.
@@ -63,6 +77,7 @@ struct Modification {
   int t0 = 0;                   ///< T_k - now
   std::int64_t from_frame = 0;  ///< T_k
   double amount = 0;            ///< m = Ge(t0) e [m]; the step and all later ones move by it
+  double wanted = 0;  ///< Ge(t0) e before filling to the bound (AtBound::kFill), else = amount
 };
 
 /// The modifications of one frame: at most one per axis.
