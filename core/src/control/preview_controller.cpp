@@ -52,6 +52,9 @@ unsigned PreviewController::step(const std::array<AxisMeasurement, 2>* measureme
   if (out.status & kPreviewIncomplete) return out.status;
 
   // Algorithm 1 on this frame's observer errors; the shift acts from u[k+1] on (Theorem 1).
+  // Without steps nothing is decided, and the running sums s_k stay for a caller that runs
+  // the modifier itself (the engine's authors' structure): an empty list would forget them.
+  if (steps.empty()) return out.status;
   out.decision = modifier_->decide(now, {out.axes[0].error, out.axes[1].error}, steps);
   out.status |= out.decision.status;
   for (int i = 0; i < out.decision.count; ++i) {

@@ -330,6 +330,25 @@ TEST(WalkingEngine, TheAuthorsFeedbackLeavesTheCoMErrorToTheSteps) {
   auto pushed = experiments::runLipmWalk(test::naoV5(), parameters, walk);
   ASSERT_TRUE(pushed);
   EXPECT_GE(pushed->summary.modified_steps, 1);
+  // The paper's 2 N s from the front: Algorithm 1's bound holds for each step's total over the
+  // frames (the engine runs the modifier itself here; its running sums must outlive the frame).
+  walk.pushes = {sim::Push{sim::PushKind::kForce, 3.1, {-20.0, 0.0}, 0.1}};
+  auto front = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  ASSERT_TRUE(front);
+  std::map<std::pair<std::int64_t, int>, double> totals;
+  for (const experiments::WalkRow& row : front->rows) {
+    for (int i = 0; i < row.signals.modification_count; ++i) {
+      const AppliedModification& m = row.signals.modifications[static_cast<std::size_t>(i)];
+      totals[{m.decided.step_id, m.decided.axis}] += m.applied;
+    }
+  }
+  double largest = 0;
+  for (const auto& [key, total] : totals) {
+    EXPECT_LE(std::abs(total), parameters.modifier.mmax(key.second) + 1e-12)
+        << "step " << key.first << " axis " << key.second;
+    if (key.second == 0) largest = std::max(largest, std::abs(total));
+  }
+  EXPECT_GT(largest, 0.5 * parameters.modifier.mmax(0)) << "the push reaches the bound";
   walk.pushes.clear();
   auto undisturbed = experiments::runLipmWalk(test::naoV5(), parameters, walk);
   ASSERT_TRUE(undisturbed);
