@@ -276,7 +276,7 @@ Command addEnvelopeCommand(CLI::App& experiment) {
   app->add_option("--out", f->out, "output directory")->capture_default_str()->type_name("DIR");
   app->add_option("--config", f->config,
                   "engine parameters (YAML); default: the library's (lipm), the robot profile's "
-                  "set (mujoco: data/engine/mujoco.yaml, mujoco_real_nao.yaml, "
+                  "set (mujoco: data/engine/mujoco_stiff.yaml, mujoco_real_nao.yaml, "
                   "mujoco_simrobot2016.yaml)")
       ->type_name("FILE");
   app->add_option("--robot", f->robot, "robot description (default data/robots/nao_v5.yaml)")

@@ -270,7 +270,7 @@ Command addTrialCommand(CLI::App& experiment, ex::TrialExperiment kind,
       ->type_name("DIR");
   app->add_option("--config", f->config,
                   "engine parameters (YAML); default: the robot profile's set "
-                  "(data/engine/mujoco.yaml, mujoco_real_nao.yaml, mujoco_simrobot2016.yaml)")
+                  "(data/engine/mujoco_stiff.yaml, mujoco_real_nao.yaml, mujoco_simrobot2016.yaml)")
       ->type_name("FILE");
   app->add_option("--robot", f->robot, "robot description (default data/robots/nao_v5.yaml)")
       ->type_name("FILE");

@@ -542,7 +542,7 @@ Command addWalkCommand(CLI::App& parent) {
       ->type_name("FILE");
   app->add_option("--config", o->config,
                   "engine parameters (YAML, e.g. data/engine/default.yaml); default: the "
-                  "library's (lipm), the robot profile's set (mujoco: data/engine/mujoco.yaml, "
+                  "library's (lipm), the robot profile's set (mujoco: data/engine/mujoco_stiff.yaml, "
                   "mujoco_real_nao.yaml, mujoco_simrobot2016.yaml)")
       ->type_name("FILE");
   app->add_option("--out", o->out, "output directory (created)")

@@ -93,7 +93,7 @@ void setSensorDelay(int frames, MujocoWalkOptions& options, EngineParameters& pa
 const char* profileParameterFile(mujoco::RobotProfile profile) noexcept {
   switch (profile) {
     case mujoco::RobotProfile::kStiff:
-      break;
+      return "mujoco_stiff.yaml";
     case mujoco::RobotProfile::kRealNao:
       return "mujoco_real_nao.yaml";
     case mujoco::RobotProfile::kSimRobot2016:

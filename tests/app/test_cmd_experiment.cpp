@@ -52,7 +52,7 @@ TEST(CliExperiment, TheTrialExperimentsCompareTheConfigurationsTheyAreGiven) {
 TEST(CliExperiment, EachRobotProfileWalksWithItsOwnParameterSetByDefault) {
   TempDir dir;
   const std::pair<const char*, const char*> sets[] = {
-      {"stiff", "data/engine/mujoco.yaml"},
+      {"stiff", "data/engine/mujoco_stiff.yaml"},
       {"real_nao", "data/engine/mujoco_real_nao.yaml"},
       {"simrobot2016", "data/engine/mujoco_simrobot2016.yaml"},
       {"simrobot2016 --config " RSTEP_SOURCE_DIR "/data/engine/mujoco.yaml",

@@ -10,7 +10,7 @@ pytestmark = pytest.mark.skipif(not rstep.HAVE_MUJOCO, reason="built without rst
 
 
 def test_a_loop_in_python_is_the_library_walk():
-    engine = rstep.WalkingEngine(parameters=rstep.data_file("engine/mujoco.yaml"))
+    engine = rstep.WalkingEngine(parameters=rstep.data_file("engine/mujoco_stiff.yaml"))  # stiff's set
     sim = rstep.NaoSimulation()
     sim.reset(engine.standing_pose())
     angles, truth = [], []

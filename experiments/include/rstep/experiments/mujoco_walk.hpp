@@ -76,7 +76,7 @@ struct MujocoWalkOptions {
 std::optional<Error> validate(const MujocoWalkOptions& options);
 
 /// The engine parameter set shipped for a robot profile, a file of data/engine/
-/// (docs/simulation.md, "Robot profiles"): mujoco.yaml (stiff), mujoco_real_nao.yaml,
+/// (docs/simulation.md, "Robot profiles"): mujoco_stiff.yaml, mujoco_real_nao.yaml,
 /// mujoco_simrobot2016.yaml. The command line and the Python module take it when no parameters are
 /// given.
 const char* profileParameterFile(mujoco::RobotProfile profile) noexcept;
