@@ -210,5 +210,40 @@ TEST(PushRecovery, OnThePapersSimulatorReactiveSteppingSavesTheRobotFromTheFront
   }
 }
 
+TEST(PushRecovery, TheStiffProfilesSetSavesTheRobotFromTheFrontWhereThePapersFeedbackDoesNot) {
+  // data/engine/mujoco_stiff.yaml, the authors' feedback structure: 1.75 N s from the front
+  // (envelope medians 1.88 N s with it, 1.55 without reactive stepping, 1.65 with mujoco.yaml's
+  // eq. 8; docs/engine.md, "The authors' feedback structure").
+  auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) +
+                                             "/data/engine/mujoco_stiff.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  ASSERT_EQ(loaded->feedback, FeedbackStructure::kAuthors);
+  const auto walk = [](const EngineParameters& p, const Eigen::Vector3d& speed,
+                       std::vector<mujoco::Push> pushes, bool reactive) {
+    ex::MujocoWalkOptions o;
+    o.speed = speed;  // the stiff profile, the default
+    o.duration = 7.5;
+    o.pushes = std::move(pushes);
+    o.reactive = reactive;
+    o.log = false;
+    auto result = ex::runMujocoWalk(naoV5(), p, o);
+    EXPECT_TRUE(result) << result.error().message();
+    return result ? result->summary.walk : ex::WalkSummary{};
+  };
+  for (const Eigen::Vector3d& speed : {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.05, 0)}) {
+    const ex::WalkSummary s = walk(*loaded, speed, {}, true);
+    EXPECT_FALSE(s.fell) << "speed " << speed.transpose() << " fell at " << s.fall_time;
+    EXPECT_LE(s.modified_steps, 1) << speed.transpose();
+  }
+  for (const double time : {4.0, 4.15}) {
+    const std::vector<mujoco::Push> push{{time, {-17.5, 0.0, 0.0}, 0.1}};
+    const ex::WalkSummary with = walk(*loaded, {0.1, 0, 0}, push, true);
+    EXPECT_FALSE(with.fell) << "push at " << time << " s: fell at " << with.fall_time;
+    EXPECT_GT(with.modified_steps, 0) << time;
+    EXPECT_TRUE(walk(*loaded, {0.1, 0, 0}, push, false).fell) << time;
+    EXPECT_TRUE(walk(mujocoEngineParameters(), {0.1, 0, 0}, push, true).fell) << time;
+  }
+}
+
 }  // namespace
 }  // namespace rstep::test
