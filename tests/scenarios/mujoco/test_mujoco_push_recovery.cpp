@@ -50,6 +50,23 @@ PushedWalk pushed(double time, double fx, double fy, bool reactive) {
   return walk;
 }
 
+/// `rstep walk --plant mujoco --profile P --config F --duration 7.5 --speed S [--push ...]
+/// [--no-reactive]`, without the log: its summary.
+ex::WalkSummary profileWalk(mujoco::RobotProfile profile, const EngineParameters& p,
+                            const Eigen::Vector3d& speed, std::vector<mujoco::Push> pushes,
+                            bool reactive) {
+  ex::MujocoWalkOptions o;
+  o.profile = profile;
+  o.speed = speed;
+  o.duration = 7.5;
+  o.pushes = std::move(pushes);
+  o.reactive = reactive;
+  o.log = false;
+  auto result = ex::runMujocoWalk(naoV5(), p, o);
+  EXPECT_TRUE(result) << result.error().message();
+  return result ? result->summary.walk : ex::WalkSummary{};
+}
+
 // The short version of experiment C that this model supports: 2.5 N s from behind (the robot is
 // pushed forwards) 0.11 to 0.14 s into single support. The feet absorb the push; the
 // controller's answer then carries the CoM behind the reference ZMP while the observer believes
@@ -129,15 +146,8 @@ TEST(PushRecovery, OnTheRealNaoTheLegsCoMLetsReactiveSteppingSaveItFromTheFront)
   };
   for (const Case c : {Case{4.0, 1.0}, Case{4.25, 1.3}}) {
     auto walk = [&](const EngineParameters& p, bool reactive) {
-      ex::MujocoWalkOptions o;
-      o.profile = mujoco::RobotProfile::kRealNao;
-      o.duration = 7.5;
-      o.pushes = {{c.time, {-c.impulse / 0.1, 0.0, 0.0}, 0.1}};
-      o.reactive = reactive;
-      o.log = false;
-      auto result = ex::runMujocoWalk(naoV5(), p, o);
-      EXPECT_TRUE(result) << result.error().message();
-      return result ? result->summary.walk : ex::WalkSummary{};
+      return profileWalk(mujoco::RobotProfile::kRealNao, p, {0.1, 0, 0},
+                         {{c.time, {-c.impulse / 0.1, 0.0, 0.0}, 0.1}}, reactive);
     };
     const ex::WalkSummary legs = walk(*loaded, true);
     EXPECT_FALSE(legs.fell) << c.impulse << " N s at " << c.time << " s: fell at "
@@ -184,16 +194,7 @@ TEST(PushRecovery, OnThePapersSimulatorReactiveSteppingSavesTheRobotFromTheFront
   ASSERT_EQ(loaded->feedback, FeedbackStructure::kAuthors);
   const auto walk = [](const EngineParameters& p, const Eigen::Vector3d& speed,
                        std::vector<mujoco::Push> pushes, bool reactive) {
-    ex::MujocoWalkOptions o;
-    o.profile = mujoco::RobotProfile::kSimRobot2016;
-    o.speed = speed;
-    o.duration = 7.5;
-    o.pushes = std::move(pushes);
-    o.reactive = reactive;
-    o.log = false;
-    auto result = ex::runMujocoWalk(naoV5(), p, o);
-    EXPECT_TRUE(result) << result.error().message();
-    return result ? result->summary.walk : ex::WalkSummary{};
+    return profileWalk(mujoco::RobotProfile::kSimRobot2016, p, speed, std::move(pushes), reactive);
   };
   for (const Eigen::Vector3d& speed : {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.05, 0)}) {
     const ex::WalkSummary s = walk(*loaded, speed, {}, true);
@@ -220,15 +221,7 @@ TEST(PushRecovery, TheStiffProfilesSetSavesTheRobotFromTheFrontWhereThePapersFee
   ASSERT_EQ(loaded->feedback, FeedbackStructure::kAuthors);
   const auto walk = [](const EngineParameters& p, const Eigen::Vector3d& speed,
                        std::vector<mujoco::Push> pushes, bool reactive) {
-    ex::MujocoWalkOptions o;
-    o.speed = speed;  // the stiff profile, the default
-    o.duration = 7.5;
-    o.pushes = std::move(pushes);
-    o.reactive = reactive;
-    o.log = false;
-    auto result = ex::runMujocoWalk(naoV5(), p, o);
-    EXPECT_TRUE(result) << result.error().message();
-    return result ? result->summary.walk : ex::WalkSummary{};
+    return profileWalk(mujoco::RobotProfile::kStiff, p, speed, std::move(pushes), reactive);
   };
   for (const Eigen::Vector3d& speed : {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.05, 0)}) {
     const ex::WalkSummary s = walk(*loaded, speed, {}, true);
