@@ -663,7 +663,9 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);
-    auto parameters = loadEngineParametersOr("", defaultMujocoEngineFile());
+    // The paper's feedback (eq. 8), as these stages' figures were measured; the stiff
+    // profile's own set, mujoco_stiff.yaml, is the authors' structure (docs/engine.md).
+    auto parameters = loadEngineParametersOr("", shippedFile("data/engine/mujoco.yaml"));
     if (!parameters) return fail(app, parameters.error(), kExitUsage);
     ex::TrialExperimentOptions front;
     front.experiment = ex::TrialExperiment::kPush;
@@ -699,9 +701,10 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     md.heading(2, "Walking engine on the MuJoCo Nao: pushes with and without reactive stepping")
         .paragraph(
             "The paper's experiment C (docs/experiments.md): the walking engine with the "
-            "simulated Nao's parameter set (data/engine/mujoco.yaml, docs/engine.md) in closed "
-            "loop with the simulated Nao in MuJoCo 2.2.2, walking at 0.1 m/s. A fall is a torso "
-            "tilt over 45 deg or a body other than a sole on the ground.");
+            "paper's feedback on the simulated Nao (data/engine/mujoco.yaml, docs/engine.md; "
+            "the stiff profile's own set, mujoco_stiff.yaml, uses the authors' structure) in "
+            "closed loop with the simulated Nao in MuJoCo 2.2.2, walking at 0.1 m/s. A fall is "
+            "a torso tilt over 45 deg or a body other than a sole on the ground.");
     for (const PushDemo& demo : demos) {
       if (const int code = reportPushDemo(app, md, *robot, *parameters, demo, dir, gnuplot)) {
         return code;
