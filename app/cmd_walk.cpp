@@ -540,10 +540,11 @@ Command addWalkCommand(CLI::App& parent) {
       "the profile's)");
   app->add_option("--robot", o->robot, "robot description (default data/robots/nao_v5.yaml)")
       ->type_name("FILE");
-  app->add_option("--config", o->config,
-                  "engine parameters (YAML, e.g. data/engine/default.yaml); default: the "
-                  "library's (lipm), the robot profile's set (mujoco: data/engine/mujoco_stiff.yaml, "
-                  "mujoco_real_nao.yaml, mujoco_simrobot2016.yaml)")
+  app->add_option(
+         "--config", o->config,
+         "engine parameters (YAML, e.g. data/engine/default.yaml); default: the "
+         "library's (lipm), the robot profile's set (mujoco: data/engine/mujoco_stiff.yaml, "
+         "mujoco_real_nao.yaml, mujoco_simrobot2016.yaml)")
       ->type_name("FILE");
   app->add_option("--out", o->out, "output directory (created)")
       ->capture_default_str()
