@@ -177,7 +177,8 @@ int reportLegsComDemo(const CLI::App& app, ex::MarkdownReport& md, const RobotDe
 
 #ifdef RSTEP_HAVE_MPC
 // The MPC as the engine's balance controller beside the preview engine, on the stiff MuJoCo Nao
-// with its parameter set: an undisturbed walk and two pushes.
+// with the paper's feedback (mujoco.yaml, as docs/mpc.md measured it): an undisturbed walk and
+// two pushes.
 int reportMpcMujocoDemo(const CLI::App& app, ex::MarkdownReport& md,
                         const RobotDescription& robot) {
   auto parameters = loadEngineParametersOr("", shippedFile("data/engine/mujoco.yaml"));
@@ -656,55 +657,53 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
   }
 
   // Experiment C on the MuJoCo Nao with and without reactive stepping: the paper's push from the
-  // front (one trial each way) and the push from behind that this model recovers from (ten).
+  // front (one trial each way) and the weaker one from the front that the steps save (ten).
   stage(count - 3, count,
-        "walking engine on the MuJoCo Nao: pushes from the front and from behind, with and "
-        "without reactive stepping");
+        "walking engine on the MuJoCo Nao: 2 N s and 1.6 N s from the front, with and without "
+        "reactive stepping");
   {
     auto robot = config::loadRobotDescription(defaultRobotFile());
     if (!robot) return fail(app, robot.error(), kExitUsage);
-    // The paper's feedback (eq. 8), as these stages' figures were measured; the stiff
-    // profile's own set, mujoco_stiff.yaml, is the authors' structure (docs/engine.md).
-    auto parameters = loadEngineParametersOr("", shippedFile("data/engine/mujoco.yaml"));
+    // The stiff profile's own set: the authors' feedback structure (docs/engine.md).
+    const std::string set = mujocoEngineSet(mujoco::name(mujoco::RobotProfile::kStiff));
+    auto parameters = loadEngineParametersOr("", shippedFile(set));
     if (!parameters) return fail(app, parameters.error(), kExitUsage);
     ex::TrialExperimentOptions front;
     front.experiment = ex::TrialExperiment::kPush;
     front.trials = 1;  // per configuration: trial 0 reactive, trial 1 not
     front.jobs = 2;
-    front.parameters_source = "`data/engine/mujoco.yaml`";
-    ex::TrialExperimentOptions behind = front;
-    behind.push_force = 25.0;
-    behind.push_azimuth_deg = 0.0;
-    behind.push_time = 6.71;
-    behind.window = 0.03;
-    behind.trials = 10;
+    front.parameters_source = "`" + set + "`";
+    ex::TrialExperimentOptions weaker = front;
+    weaker.push_force = 16.0;
+    weaker.trials = 10;
     const PushDemo demos[] = {
         {"The paper's push: 2 N s from the front", "mujoco-push",
          "`rstep experiment push --trials 1`: a force of 20 N for 0.1 s (2 N s) on the torso "
          "from the front, starting in [6.5, 7.0) s (drawn per trial). In 30 trials each way "
-         "this push fell the robot every time, with and without reactive stepping: it tips "
-         "over its heels (docs/experiments.md, \"Results\"; docs/engine.md, \"Why reactive "
-         "stepping does not help from the front\").",
+         "this push fell the robot every time, with and without reactive stepping, and so it "
+         "does on the paper's simulator, where it asks for steps of 15 to 20 cm within half a "
+         "second, three to four times Algorithm 1's bound (docs/experiments.md, \"Results\" "
+         "and \"The paper's simulator\").",
          front},
-        {"A push from behind: 2.5 N s late in single support", "mujoco-push-behind",
-         "`rstep experiment push --trials 10 --jobs 2 --push-force 25 --azimuth 0 --time "
-         "6.71 --window 0.03`: 25 N for 0.1 s from behind (the robot is pushed forwards), "
-         "starting 0.11 to 0.14 s into a single support. In 30 trials each way in this window "
-         "it fell the robot 2 times with and 29 times without reactive stepping. The feet "
-         "absorb the push; without reactive stepping the robot falls backwards a second or "
-         "two later, when the controller's answer carries the CoM behind the reference; with "
-         "it Algorithm 1 moves landings by 1 to 4.4 cm (forwards right after the push, or back "
-         "a second later) and the robot walks on (the map of falls by direction and phase: "
-         "docs/experiments.md, \"Push direction and phase\").",
-         behind},
+        {"1.6 N s from the front: reactive stepping saves the robot", "mujoco-push-front",
+         "`rstep experiment push --trials 10 --jobs 2 --push-force 16`: 16 N for 0.1 s from "
+         "the front, starting anywhere in a step cycle. In 30 trials each way it fell the "
+         "robot 1 time with and 18 times without reactive stepping (seed 1, p = 2.6e-6; seed 2: "
+         "1/30 against 20/30): Algorithm 1 moves the next landings back, each by up to its "
+         "5 cm bound. With the paper's feedback (`--config data/engine/mujoco.yaml`) the same "
+         "push fell it 15/30 with and 17/30 without (docs/experiments.md, \"From the front "
+         "with the stiff profile's set\").",
+         weaker},
     };
     md.heading(2, "Walking engine on the MuJoCo Nao: pushes with and without reactive stepping")
         .paragraph(
-            "The paper's experiment C (docs/experiments.md): the walking engine with the "
-            "paper's feedback on the simulated Nao (data/engine/mujoco.yaml, docs/engine.md; "
-            "the stiff profile's own set, mujoco_stiff.yaml, uses the authors' structure) in "
-            "closed loop with the simulated Nao in MuJoCo 2.2.2, walking at 0.1 m/s. A fall is "
-            "a torso tilt over 45 deg or a body other than a sole on the ground.");
+            "The paper's experiment C (docs/experiments.md): the walking engine with the stiff "
+            "profile's set (" +
+            set +
+            ": the paper's controller and Algorithm 1 with the "
+            "authors' feedback structure, docs/engine.md) in closed loop with the simulated "
+            "Nao in MuJoCo 2.2.2, walking at 0.1 m/s. A fall is a torso tilt over 45 deg or a "
+            "body other than a sole on the ground.");
     for (const PushDemo& demo : demos) {
       if (const int code = reportPushDemo(app, md, *robot, *parameters, demo, dir, gnuplot)) {
         return code;
@@ -720,15 +719,15 @@ int runDemo(const CLI::App& app, const fs::path& dir) {
     options.phases = 4;
     options.resolution = 0.25;
     options.jobs = jobs;
-    options.parameters_source = "`data/engine/mujoco.yaml`";
+    options.parameters_source = "`" + set + "`";
     const ex::EnvelopePlant plant =
         ex::mujocoEnvelopePlant(*robot, *parameters, ex::MujocoWalkOptions{});
     if (const int code = reportEnvelopeDemo(
             app, md, plant, options, "Push-recovery envelope on the MuJoCo Nao (coarse)",
             "envelope-mujoco",
             "`rstep experiment envelope --plant mujoco --directions 4 --phases 4 --resolution "
-            "0.25`: the same campaign on the simulated Nao with data/engine/mujoco.yaml, "
-            "coarser than the defaults (8 directions, 10 phases, 0.05 N s: about three minutes "
+            "0.25`: the same campaign on the simulated Nao with its profile's set, "
+            "coarser than the defaults (8 directions, 10 phases, 0.05 N s: about seven minutes "
             "on two cores) to keep the demo short.",
             dir, gnuplot)) {
       return code;

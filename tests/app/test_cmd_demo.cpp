@@ -114,6 +114,11 @@ TEST(CliDemo, WritesTheReportWithProgress) {
   EXPECT_TRUE(fs::exists(dir / "mujoco-push" / "trials.csv"));
   EXPECT_NE(report.find("| reactive | 6."), std::string::npos) << report;
   EXPECT_NE(report.find("| no_reactive | 6."), std::string::npos) << report;
+  // 1.6 N s from the front with the stiff profile's set: reactive stepping saves the robot
+  // (30 trials each way: 1 against 18 falls; here 10 each way).
+  std::map<std::string, int> from_front =
+      fallsByConfiguration(lines(readFile(dir / "mujoco-push-front" / "trials.csv")));
+  EXPECT_LT(from_front["reactive"], from_front["no_reactive"]);
   EXPECT_EQ(lines(readFile(dir / "envelope-mujoco" / "envelope.csv")).size(), 1u + 2u * 4u * 4u);
   // The robot profiles: stiff and real_nao walk 10 s with their parameter sets.
   EXPECT_NE(report.find("Robot profiles of the MuJoCo Nao"), std::string::npos);
