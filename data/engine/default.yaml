@@ -94,6 +94,7 @@ engine:                         # the engine's own switches
   step_adjustment: algorithm1   # algorithm1 | capture_point: how reactive stepping moves steps: Algorithm 1 or the capture-point baseline
   feedback: paper               # paper | authors | velocity: which measurement corrects the observer and which moves steps: eq. (8), the authors' robot code, or eq. (8) with the gyro's CoM velocity (rstep)
   authors_zmp_ratio: 0.25       # feedback: authors: the share of the ZMP error fed to the observer
+  authors_velocity: false       # feedback: authors: the gyro's CoM velocity error also moves steps (rstep)
   step_observer_ql: [0, 0, 0]   # observer weights (diagonal) of a faster sagittal correction that only steps take; 0: off (rstep)
   com_iterations: 1             # passes, forward/inverse kinematics passes per frame for the CoM conversion
   torso_pitch: 0                # rad, torso pitch in the world frame (positive: leaning forward)

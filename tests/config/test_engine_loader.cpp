@@ -141,6 +141,11 @@ TEST(EngineLoader, EmptyOrPartialFilesKeepTheDefaults) {
   ASSERT_TRUE(authors) << authors.error().message();
   EXPECT_EQ(authors->feedback, FeedbackStructure::kAuthors);
   EXPECT_EQ(authors->authors_zmp_ratio, 0.5);
+  EXPECT_FALSE(authors->authors_velocity);
+  auto velocity =
+      config::parseEngineParameters("engine:\n  feedback: authors\n  authors_velocity: true\n");
+  ASSERT_TRUE(velocity) << velocity.error().message();
+  EXPECT_TRUE(velocity->authors_velocity);
   EXPECT_EQ(messageOf("engine:\n  feedback: both\n").rfind("engine.feedback", 0), 0u)
       << messageOf("engine:\n  feedback: both\n");
   auto fall = config::parseEngineParameters("fall:\n  enabled: false\n  max_tilt: 0.6\n");

@@ -805,7 +805,9 @@ void WalkingEngine::Impl::measure(const SensorFrame& sensor_frame, FrameScratch&
     const Eigen::Vector3d& xh = controller.axis(axis).observedState();
     AxisMeasurement& y = s.measurement[static_cast<std::size_t>(axis)];
     y = measured.axisMeasurement(axis, xh(0), xh(2));
-    if (p.feedback == FeedbackStructure::kVelocity) {
+    // The gyro's CoM velocity: an observer output (velocity), or what moves steps (authors).
+    if (p.feedback == FeedbackStructure::kVelocity ||
+        (p.feedback == FeedbackStructure::kAuthors && p.authors_velocity)) {
       y.has_velocity = true;
       y.com_velocity = measured.com_velocity_valid ? measured.com_velocity_world(axis) : xh(1);
     }
@@ -905,11 +907,13 @@ void WalkingEngine::Impl::control(FrameScratch& s) noexcept {
   if (fast_steps) e_fast[0] = innovationCorrections(y, true, true, l_step, l_step_velocity)[0];
   absorbed = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   if (authors && y != nullptr) {
-    // The observer sees only the scaled ZMP error (its CoM input is its own estimate).
+    // The observer sees only the scaled ZMP error (its CoM input is its own estimate, and
+    // its gain the paper's L: the velocity, with authors_velocity, only moves steps).
     for (int axis = 0; axis < 2; ++axis) {
       const Eigen::Vector3d& xh = controller.axis(axis).observedState();
       AxisMeasurement& ya = s.measurement[static_cast<std::size_t>(axis)];
       ya.com = xh(0);
+      ya.has_velocity = false;
       ya.zmp = xh(2) + p.authors_zmp_ratio * (ya.zmp - xh(2));
     }
   }

@@ -74,6 +74,13 @@ TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheAuthorsFeedback) {
   expectNoAllocation(parameters);
 }
 
+TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheAuthorsFeedbackAndTheGyrosVelocity) {
+  EngineParameters parameters;
+  parameters.feedback = FeedbackStructure::kAuthors;
+  parameters.authors_velocity = true;
+  expectNoAllocation(parameters);
+}
+
 TEST(WalkingEngineAllocation, StepAllocatesNothingWithTheVelocityFeedback) {
   EngineParameters parameters;
   parameters.feedback = FeedbackStructure::kVelocity;

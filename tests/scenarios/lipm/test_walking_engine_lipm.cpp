@@ -356,6 +356,51 @@ TEST(WalkingEngine, TheAuthorsFeedbackLeavesTheCoMErrorToTheSteps) {
   EXPECT_EQ(undisturbed->summary.modified_steps, 0);
 }
 
+TEST(WalkingEngine, WithAuthorsVelocityTheGyrosVelocityOnlyMovesSteps) {
+  // engine.authors_velocity: the steps' correction takes the gyro's CoM velocity error too,
+  // the observer still only the scaled ZMP error. Without reactive stepping the walk is the
+  // authors' structure's to the last joint angle; with it, a push moves the steps differently.
+  WalkOptions walk;
+  walk.duration = 6.0;
+  walk.pushes = {sim::Push{sim::PushKind::kForce, 3.1, {-10.0, 0.0}, 0.1}};
+  EngineParameters parameters;
+  parameters.feedback = FeedbackStructure::kAuthors;
+  parameters.modifier.enabled = false;
+  auto authors = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  parameters.authors_velocity = true;
+  auto velocity = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  ASSERT_TRUE(authors && velocity);
+  ASSERT_EQ(authors->rows.size(), velocity->rows.size());
+  for (std::size_t i = 0; i < authors->rows.size(); ++i) {
+    ASSERT_EQ(authors->rows[i].joints, velocity->rows[i].joints) << "frame " << i;
+  }
+  const auto sagittal = [](const experiments::WalkResult& w) {
+    double moved = 0;  // what the steps took on x in the 0.2 s from the push
+    for (std::size_t i = 310; i < std::min<std::size_t>(330, w.rows.size()); ++i) {
+      const EngineSignals& s = w.rows[i].signals;
+      for (int m = 0; m < s.modification_count; ++m) {
+        const AppliedModification& a = s.modifications[static_cast<std::size_t>(m)];
+        if (a.decided.axis == 0) moved += a.applied;
+      }
+    }
+    return moved;
+  };
+  parameters.modifier.enabled = true;
+  parameters.authors_velocity = false;
+  auto authors_stepping = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  parameters.authors_velocity = true;
+  auto velocity_stepping = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  ASSERT_TRUE(authors_stepping && velocity_stepping);
+  EXPECT_LT(sagittal(*authors_stepping), 0.0);  // back, against the push from the front
+  EXPECT_LT(sagittal(*velocity_stepping), 0.0);
+  EXPECT_GT(std::abs(sagittal(*velocity_stepping) - sagittal(*authors_stepping)), 1e-4);
+  walk.pushes.clear();
+  auto undisturbed = experiments::runLipmWalk(test::naoV5(), parameters, walk);
+  ASSERT_TRUE(undisturbed);
+  EXPECT_FALSE(undisturbed->summary.fell);
+  EXPECT_EQ(undisturbed->summary.modified_steps, 0);
+}
+
 TEST(WalkingEngine, AntiWindupKeepsTheIntegralWhileTheZmpIsHeldAndCatchesAPush) {
   // 1.5 N s from the front at 3 s, reactive stepping on: with the paper's equations the
   // integral winds up while the ZMP sits at the heels and the robot falls; frozen, it walks on.

@@ -238,5 +238,36 @@ TEST(PushRecovery, TheStiffProfilesSetSavesTheRobotFromTheFrontWhereThePapersFee
   }
 }
 
+TEST(PushRecovery, WithTheGyrosVelocityTheStiffProfilesStepsCatchAPushForwards) {
+  // engine.authors_velocity on mujoco_stiff.yaml: 3.2 N s from behind at two moments of the
+  // envelope's grid (thresholds 3.6 N s with it, 2.15 and 2.2 without; docs/engine.md, "The
+  // gyro's velocity in the steps' correction") is survived with it, and fells the robot with
+  // the set as it is and without reactive stepping. (Survival is not monotone in the impulse
+  // there: 2.4 to 2.8 N s fell the robot either way.)
+  auto loaded = config::loadEngineParameters(std::string(RSTEP_SOURCE_DIR) +
+                                             "/data/engine/mujoco_stiff.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message();
+  ASSERT_FALSE(loaded->authors_velocity);
+  EngineParameters velocity = *loaded;
+  velocity.authors_velocity = true;
+  for (const double time : {4.1, 4.35}) {
+    const std::vector<mujoco::Push> push{{time, {32.0, 0.0, 0.0}, 0.1}};
+    const ex::WalkSummary with =
+        profileWalk(mujoco::RobotProfile::kStiff, velocity, {0.1, 0, 0}, push, true);
+    EXPECT_FALSE(with.fell) << "push at " << time << " s: fell at " << with.fall_time;
+    EXPECT_GT(with.modified_steps, 0) << time;
+    EXPECT_TRUE(profileWalk(mujoco::RobotProfile::kStiff, *loaded, {0.1, 0, 0}, push, true).fell)
+        << time;
+    EXPECT_TRUE(profileWalk(mujoco::RobotProfile::kStiff, velocity, {0.1, 0, 0}, push, false).fell)
+        << time;
+  }
+  // Undisturbed, forwards and sideways, it walks and moves at most one step.
+  for (const Eigen::Vector3d& speed : {Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.05, 0)}) {
+    const ex::WalkSummary s = profileWalk(mujoco::RobotProfile::kStiff, velocity, speed, {}, true);
+    EXPECT_FALSE(s.fell) << "speed " << speed.transpose() << " fell at " << s.fall_time;
+    EXPECT_LE(s.modified_steps, 1) << speed.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace rstep::test

@@ -163,6 +163,12 @@ struct EngineParameters {
   /// feedback = authors: the share of the ZMP error fed to the observer, [0, 1] (the authors'
   /// robot: 0.25).
   double authors_zmp_ratio = 0.25;
+  /// feedback = authors: the steps also take the gyro's CoM velocity error (an rstep addition,
+  /// docs/engine.md): their correction is L_v (c_meas - c, c'_meas - c', 0) of the observer
+  /// gain with the velocity as a third output (PreviewGains::l_velocity, weight preview.rv)
+  /// instead of L (c_meas - c, 0); the observer still sees only the scaled ZMP error. false:
+  /// the authors' robot code.
+  bool authors_velocity = false;
   /// Observer weights Ql (diagonal) of a faster correction that only steps take (an rstep
   /// addition, docs/engine.md): each frame Algorithm 1 also offers the steps what this
   /// observer's gain would add to the sagittal (x) correction, (L_step - L) (y - Cm xh), and
@@ -257,6 +263,9 @@ void visit(EngineParameters& p, V& v) {
     v.number({"authors_zmp_ratio", "", Range::closed(0, 1),
               "feedback: authors: the share of the ZMP error fed to the observer"},
              p.authors_zmp_ratio);
+    v.flag("authors_velocity",
+           "feedback: authors: the gyro's CoM velocity error also moves steps (rstep)",
+           p.authors_velocity);
     v.numbers({"step_observer_ql", "", Range::nonNegative(),
                "observer weights (diagonal) of a faster sagittal correction that only steps "
                "take; 0: off (rstep)"},
