@@ -374,9 +374,11 @@ TEST(WalkingEngine, WithAuthorsVelocityTheGyrosVelocityOnlyMovesSteps) {
   for (std::size_t i = 0; i < authors->rows.size(); ++i) {
     ASSERT_EQ(authors->rows[i].joints, velocity->rows[i].joints) << "frame " << i;
   }
-  const auto sagittal = [](const experiments::WalkResult& w) {
-    double moved = 0;  // what the steps took on x in the 0.2 s from the push
-    for (std::size_t i = 310; i < std::min<std::size_t>(330, w.rows.size()); ++i) {
+  // The frames of the 0.2 s from the push's start (one row per 10 ms frame).
+  const auto push_frame = static_cast<std::size_t>(std::lround(walk.pushes[0].time / 0.01));
+  const auto sagittal = [push_frame](const experiments::WalkResult& w) {
+    double moved = 0;  // what the steps took on x
+    for (std::size_t i = push_frame; i < std::min(push_frame + 20, w.rows.size()); ++i) {
       const EngineSignals& s = w.rows[i].signals;
       for (int m = 0; m < s.modification_count; ++m) {
         const AppliedModification& a = s.modifications[static_cast<std::size_t>(m)];
